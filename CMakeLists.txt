@@ -1,0 +1,67 @@
+cmake_minimum_required(VERSION 3.25)
+project(shearjam VERSION 0.1.0 LANGUAGES C CXX)
+
+option(SHEARJAM_BUILD_TESTS "Build the unit and validation tests" ON)
+option(SHEARJAM_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
+option(SHEARJAM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SHEARJAM_NATIVE "Compile for the build machine's CPU (-march=native)" OFF)
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+add_library(shearjam_warnings INTERFACE)
+target_compile_options(shearjam_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+if(SHEARJAM_SANITIZE)
+  target_compile_options(shearjam_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
+  target_link_options(shearjam_warnings INTERFACE -fsanitize=address,undefined)
+endif()
+if(SHEARJAM_NATIVE)
+  target_compile_options(shearjam_warnings INTERFACE -march=native)
+endif()
+
+find_package(tomlplusplus REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(fmt REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+
+configure_file(include/shearjam/version.hpp.in ${CMAKE_BINARY_DIR}/generated/shearjam/version.hpp @ONLY)
+
+add_library(shearjam_core
+  src/box.cpp
+  src/particles.cpp
+  src/neighbor_list.cpp
+  src/forces.cpp
+  src/integrator.cpp
+  src/init.cpp
+  src/observables.cpp
+  src/statistics.cpp
+  src/config.cpp
+  src/atomic_file.cpp
+  src/timeseries.cpp
+  src/summary.cpp
+  src/simulation.cpp
+  src/progress.cpp
+)
+add_library(shearjam::core ALIAS shearjam_core)
+target_include_directories(shearjam_core PUBLIC include ${CMAKE_BINARY_DIR}/generated)
+target_link_libraries(shearjam_core
+  PUBLIC nlohmann_json::nlohmann_json
+  PRIVATE shearjam_warnings tomlplusplus::tomlplusplus fmt::fmt hdf5::hdf5)
+
+add_executable(shearjam apps/shearjam.cpp)
+target_link_libraries(shearjam PRIVATE shearjam::core shearjam_warnings CLI11::CLI11 fmt::fmt)
+
+if(SHEARJAM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(SHEARJAM_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

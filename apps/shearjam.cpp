@@ -1,0 +1,73 @@
+// shearjam command-line interface.
+// Exit status: 0 success, 2 bad input (config, options), 3 numerical blow-up, 1 other failure.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <fmt/format.h>
+
+#include "shearjam/config.hpp"
+#include "shearjam/init.hpp"
+#include "shearjam/integrator.hpp"
+#include "shearjam/simulation.hpp"
+#include "shearjam/version.hpp"
+
+namespace {
+
+void print_table(const nlohmann::json& s) {
+  const auto& o = s["observables"];
+  fmt::print("{:<18} {:>14} {:>12}\n", "observable", "mean", "err");
+  for (const char* k : {"p", "p_el", "p_dis", "sigma", "sigma_xy", "N1", "theta_minus_deg",
+                        "eta", "eta_p", "mu", "J", "energy", "Z", "S2", "theta2_deg",
+                        "rotation_rate"}) {
+    const auto& e = o[k];
+    auto num = [](const nlohmann::json& v) {
+      return v.is_number() ? fmt::format("{:.6g}", v.get<double>()) : std::string("n/a");
+    };
+    fmt::print("{:<18} {:>14} {:>12}{}\n", k, num(e["mean"]), num(e["err"]),
+               e["converged"].get<bool>() ? "" : "  (error not converged: run longer)");
+  }
+  fmt::print("strain {} (discarded {}), {} samples, {:.0f} steps/s\n",
+             s["strain"]["total"].get<double>(), s["strain"]["discard"].get<double>(),
+             s["strain"]["samples"].get<long>(),
+             s["performance"]["steps_per_second"].get<double>());
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"shearjam: overdamped shear flow and jamming of 2D spherocylinders"};
+  app.set_version_flag("--version", std::string("shearjam ") + shearjam::kVersion);
+  app.require_subcommand(1);
+  auto* run = app.add_subcommand("run", "run one sheared state point");
+  std::string config_path;
+  std::vector<std::string> sets;
+  shearjam::RunOptions opt;
+  run->add_option("CONFIG", config_path, "TOML configuration file")->required();
+  run->add_option("--set", sets, "override a config key: section.key=value (repeatable)");
+  run->add_option("--out", opt.out_dir, "output directory (overrides output.dir)");
+  run->add_flag("--force", opt.force, "overwrite an output directory that holds another run");
+  run->add_flag("--quiet", opt.quiet, "no progress output");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int rc = app.exit(e);
+    return rc == 0 ? 0 : 2;
+  }
+  try {
+    const auto cfg = shearjam::load_config(config_path, sets);
+    const auto summary = shearjam::run(cfg, opt);
+    print_table(summary);
+    return 0;
+  } catch (const shearjam::ConfigError& e) {
+    fmt::print(stderr, "shearjam: {}\n", e.what());
+    return 2;
+  } catch (const shearjam::BlowUp& e) {
+    fmt::print(stderr, "\nshearjam: numerical blow-up: {}\n", e.what());
+    return 3;
+  } catch (const shearjam::PlacementError& e) {
+    fmt::print(stderr, "shearjam: {}\n", e.what());
+    return 2;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "\nshearjam: error: {}\n", e.what());
+    return 1;
+  }
+}

@@ -1,0 +1,63 @@
+#pragma once
+// Two-stage Heun integration of the overdamped equations of motion (paper Eq. 18-19) under
+// Lees-Edwards shear. The strain is a function of the integer step count (gamma = n rate dt),
+// never accumulated, so it carries no round-off drift and restarts reproduce it exactly.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "shearjam/box.hpp"
+#include "shearjam/forces.hpp"
+#include "shearjam/neighbor_list.hpp"
+#include "shearjam/observables.hpp"
+#include "shearjam/particles.hpp"
+
+namespace shearjam {
+
+// Thrown when the state becomes unphysical (NaN/inf, or two spines crossing).
+class BlowUp : public std::runtime_error {
+public:
+  BlowUp(const std::string& what, std::int64_t step, double strain)
+      : std::runtime_error(what), step_(step), strain_(strain) {}
+  std::int64_t step() const { return step_; }
+  double strain() const { return strain_; }
+
+private:
+  std::int64_t step_;
+  double strain_;
+};
+
+// Velocities of Eq. 18-19 from the elastic forces: v = rate y x + F/A_i,
+// omega = -rate f(theta) + tau/(I_i A_i) (k_d = 1).
+void overdamped_velocities(const Particles& p, const ForceField& f, double rate, double* vx,
+                           double* vy, double* w);
+
+class Heun {
+public:
+  Heun(double dt, double rate, std::size_t n);
+
+  // Advances from step n to n + 1. If sample is non-null it is filled with the observables of
+  // the configuration at step n (before the step). Throws BlowUp.
+  void step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample);
+
+  // Evaluates observables of the current configuration (step n) without advancing.
+  void sample_only(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample& sample);
+
+  double strain_at(std::int64_t n) const { return static_cast<double>(n) * rate_ * dt_; }
+  double dt() const { return dt_; }
+  double rate() const { return rate_; }
+  const ForceField& forces() const { return f_; }
+  const ForceTotals& totals() const { return tot_; }
+
+private:
+  void first_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample);
+  void check_crossed(const Particles& p, std::int64_t n) const;
+
+  double dt_, rate_;
+  ForceField f_;
+  ForceTotals tot_;
+  std::vector<double> x0_, y0_, th0_, vx1_, vy1_, w1_, vx2_, vy2_, w2_;
+};
+
+} // namespace shearjam

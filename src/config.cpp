@@ -1,0 +1,221 @@
+#include "shearjam/config.hpp"
+
+#include <cmath>
+#include <fmt/format.h>
+#include <fstream>
+#include <functional>
+#include <sstream>
+#include <toml++/toml.h>
+
+namespace shearjam {
+namespace {
+
+enum class Kind { Int, Float, String };
+
+struct Key {
+  const char* section;
+  const char* name;
+  Kind kind;
+  std::function<void(Config&, const toml::node&)> set;
+};
+
+std::string fmt_double(double v) {
+  std::string s = fmt::format("{}", v);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+  return s;
+}
+
+std::string node_repr(const toml::node& n) {
+  if (auto s = n.as_string()) return "\"" + s->get() + "\"";
+  if (auto i = n.as_integer()) return std::to_string(i->get());
+  if (auto f = n.as_floating_point()) return fmt_double(f->get());
+  if (auto b = n.as_boolean()) return b->get() ? "true" : "false";
+  if (n.is_array()) return "[...]";
+  if (n.is_table()) return "{...}";
+  return "(value)";
+}
+
+[[noreturn]] void fail(const std::string& key, const std::string& value, const std::string& what) {
+  throw ConfigError(fmt::format("config: {} = {} {}", key, value, what));
+}
+
+double get_float(const toml::node& n, const std::string& key) {
+  double v;
+  if (auto i = n.as_integer()) v = static_cast<double>(i->get());
+  else if (auto f = n.as_floating_point()) v = f->get();
+  else fail(key, node_repr(n), "has the wrong type (expected a number)");
+  if (!std::isfinite(v)) fail(key, node_repr(n), "is not finite (expected a finite number)");
+  return v;
+}
+
+std::int64_t get_int(const toml::node& n, const std::string& key) {
+  if (auto i = n.as_integer()) return i->get();
+  fail(key, node_repr(n), "has the wrong type (expected an integer)");
+}
+
+std::string get_string(const toml::node& n, const std::string& key) {
+  if (auto s = n.as_string()) return s->get();
+  fail(key, node_repr(n), "has the wrong type (expected a string)");
+}
+
+const std::vector<Key>& schema() {
+  static const std::vector<Key> keys = {
+      {"system", "N", Kind::Int, [](Config& c, const toml::node& n) { c.system.N = get_int(n, "system.N"); }},
+      {"system", "alpha", Kind::Float, [](Config& c, const toml::node& n) { c.system.alpha = get_float(n, "system.alpha"); }},
+      {"system", "phi", Kind::Float, [](Config& c, const toml::node& n) { c.system.phi = get_float(n, "system.phi"); }},
+      {"system", "radius_ratio", Kind::Float, [](Config& c, const toml::node& n) { c.system.radius_ratio = get_float(n, "system.radius_ratio"); }},
+      {"system", "seed", Kind::Int, [](Config& c, const toml::node& n) { c.system.seed = get_int(n, "system.seed"); }},
+      {"shear", "rate", Kind::Float, [](Config& c, const toml::node& n) { c.shear.rate = get_float(n, "shear.rate"); }},
+      {"shear", "strain", Kind::Float, [](Config& c, const toml::node& n) { c.shear.strain = get_float(n, "shear.strain"); }},
+      {"shear", "discard", Kind::Float, [](Config& c, const toml::node& n) { c.shear.discard = get_float(n, "shear.discard"); }},
+      {"integrator", "dt", Kind::Float, [](Config& c, const toml::node& n) { c.integrator.dt = get_float(n, "integrator.dt"); }},
+      {"output", "dir", Kind::String, [](Config& c, const toml::node& n) { c.output.dir = get_string(n, "output.dir"); }},
+      {"output", "sample_every", Kind::Float, [](Config& c, const toml::node& n) { c.output.sample_every = get_float(n, "output.sample_every"); }},
+  };
+  return keys;
+}
+
+const Key* find_key(const std::string& section, const std::string& name) {
+  for (const auto& k : schema())
+    if (section == k.section && name == k.name) return &k;
+  return nullptr;
+}
+
+std::string known_keys(const std::string& section) {
+  std::string out;
+  for (const auto& k : schema())
+    if (section.empty() || section == k.section)
+      out += (out.empty() ? "" : ", ") + std::string(k.section) + "." + k.name;
+  return out;
+}
+
+void apply_override(toml::table& tbl, const std::string& ov) {
+  const auto eq = ov.find('=');
+  const auto dot = ov.find('.');
+  if (eq == std::string::npos || dot == std::string::npos || dot > eq)
+    throw ConfigError(fmt::format("--set {}: expected section.key=value (keys: {})", ov, known_keys("")));
+  auto trim = [](std::string s) {
+    const auto b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t");
+    return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
+  };
+  const std::string section = trim(ov.substr(0, dot));
+  const std::string name = trim(ov.substr(dot + 1, eq - dot - 1));
+  const std::string value = trim(ov.substr(eq + 1));
+  const Key* k = find_key(section, name);
+  if (!k)
+    throw ConfigError(fmt::format("--set {}: unknown key {}.{} (allowed: {})", ov, section, name,
+                                  known_keys("")));
+  if (!tbl.contains(section)) tbl.insert(section, toml::table{});
+  toml::table& sec = *tbl[section].as_table();
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error&) {
+    if (k->kind != Kind::String)
+      fail(section + "." + name, value, "is not a valid value (expected a number)");
+    parsed.insert("v", value); // unquoted string, e.g. a path
+  }
+  sec.insert_or_assign(name, *parsed["v"].node());
+}
+
+} // namespace
+
+Config parse_config(const std::string& text, const std::string& source,
+                    const std::vector<std::string>& overrides) {
+  toml::table tbl;
+  try {
+    tbl = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw ConfigError(fmt::format("config: {}: TOML syntax error at line {}: {}", source,
+                                  e.source().begin.line, e.description()));
+  }
+  for (const auto& ov : overrides) apply_override(tbl, ov);
+  Config c;
+  for (auto&& [sk, sv] : tbl) {
+    const std::string section(sk.str());
+    const toml::table* st = sv.as_table();
+    if (known_keys(section).empty())
+      throw ConfigError(fmt::format("config: unknown section [{}] (allowed: system, shear, "
+                                    "integrator, output)", section));
+    if (!st) throw ConfigError(fmt::format("config: {} must be a section [{}]", section, section));
+    for (auto&& [kk, kv] : *st) {
+      const std::string name(kk.str());
+      const Key* k = find_key(section, name);
+      if (!k)
+        throw ConfigError(fmt::format("config: unknown key {}.{} (allowed in [{}]: {})", section,
+                                      name, section, known_keys(section)));
+      k->set(c, kv);
+    }
+  }
+  validate(c);
+  return c;
+}
+
+Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw ConfigError(fmt::format("config: cannot read {}", path));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_config(ss.str(), path, overrides);
+}
+
+void validate(const Config& c) {
+  const auto& s = c.system;
+  auto num = [](double v) { return fmt_double(v); };
+  if (s.N < 1) fail("system.N", std::to_string(s.N), "is out of range (allowed: N >= 1)");
+  if (s.radius_ratio != 1.0 && s.N % 2 != 0)
+    fail("system.N", std::to_string(s.N),
+         "must be even for a bidisperse system (half small, half big); use radius_ratio = 1 for "
+         "odd N");
+  if (!(s.alpha >= 0.0)) fail("system.alpha", num(s.alpha), "is out of range (allowed: alpha >= 0)");
+  if (!(s.phi > 0.0 && s.phi < 1.0))
+    fail("system.phi", num(s.phi), "is out of range (allowed: 0 < phi < 1)");
+  if (!(s.radius_ratio >= 1.0))
+    fail("system.radius_ratio", num(s.radius_ratio), "is out of range (allowed: radius_ratio >= 1)");
+  if (s.seed < 0) fail("system.seed", std::to_string(s.seed), "is out of range (allowed: seed >= 0)");
+  const auto& sh = c.shear;
+  if (!(sh.rate > 0.0)) fail("shear.rate", num(sh.rate), "is out of range (allowed: rate > 0)");
+  if (!(sh.strain > 0.0)) fail("shear.strain", num(sh.strain), "is out of range (allowed: strain > 0)");
+  if (!(sh.discard >= 0.0 && sh.discard < sh.strain))
+    fail("shear.discard", num(sh.discard),
+         fmt::format("is out of range (allowed: 0 <= discard < strain = {})", num(sh.strain)));
+  if (!(c.integrator.dt > 0.0))
+    fail("integrator.dt", num(c.integrator.dt), "is out of range (allowed: dt > 0)");
+  if (c.output.dir.empty()) fail("output.dir", "\"\"", "must not be empty");
+  const double se = c.output.sample_every;
+  if (!(se > 0.0 && se <= sh.strain))
+    fail("output.sample_every", num(se),
+         fmt::format("is out of range (allowed: 0 < sample_every <= strain = {})", num(sh.strain)));
+  const double step_strain = sh.rate * c.integrator.dt;
+  if (se < step_strain)
+    fail("output.sample_every", num(se),
+         fmt::format("is shorter than one step (allowed: sample_every >= rate * dt = {})",
+                     num(step_strain)));
+}
+
+std::string to_toml(const Config& c) {
+  return fmt::format("[system]\nN = {}\nalpha = {}\nphi = {}\nradius_ratio = {}\nseed = {}\n\n"
+                     "[shear]\nrate = {}\nstrain = {}\ndiscard = {}\n\n"
+                     "[integrator]\ndt = {}\n\n"
+                     "[output]\ndir = {}\nsample_every = {}\n",
+                     c.system.N, fmt_double(c.system.alpha), fmt_double(c.system.phi),
+                     fmt_double(c.system.radius_ratio), c.system.seed, fmt_double(c.shear.rate),
+                     fmt_double(c.shear.strain), fmt_double(c.shear.discard),
+                     fmt_double(c.integrator.dt), nlohmann::json(c.output.dir).dump(),
+                     fmt_double(c.output.sample_every));
+}
+
+nlohmann::json to_json(const Config& c) {
+  return {{"system",
+           {{"N", c.system.N},
+            {"alpha", c.system.alpha},
+            {"phi", c.system.phi},
+            {"radius_ratio", c.system.radius_ratio},
+            {"seed", c.system.seed}}},
+          {"shear",
+           {{"rate", c.shear.rate}, {"strain", c.shear.strain}, {"discard", c.shear.discard}}},
+          {"integrator", {{"dt", c.integrator.dt}}},
+          {"output", {{"dir", c.output.dir}, {"sample_every", c.output.sample_every}}}};
+}
+
+} // namespace shearjam

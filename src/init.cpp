@@ -1,0 +1,79 @@
+#include "shearjam/init.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <numbers>
+#include <vector>
+
+#include "shearjam/geometry.hpp"
+#include "shearjam/random.hpp"
+
+namespace shearjam {
+
+void place_random(Particles& p, const Box& box, std::uint64_t seed, std::int64_t max_tries) {
+  Rng rng(seed);
+  const std::size_t n = p.size();
+  const double L = box.L;
+  double amax = 0.0;
+  for (double a : p.a) amax = std::max(amax, a);
+  // Spines can only intersect when their centres are closer than a_i + a_j <= 2 amax, so a grid
+  // of cells at least that wide needs only the 3x3 neighbourhood.
+  const int nc = amax > 0.0 ? std::max(1, static_cast<int>(std::floor(L / (2.0 * amax)))) : 1;
+  const bool grid = nc >= 3;
+  std::vector<std::vector<std::int32_t>> cells(grid ? static_cast<std::size_t>(nc * nc) : 1);
+  auto cell_of = [&](double x, double y) {
+    const int cx = std::min(static_cast<int>(x / L * nc), nc - 1);
+    const int cy = std::min(static_cast<int>(y / L * nc), nc - 1);
+    return std::pair{cx, cy};
+  };
+  auto intersects = [&](std::size_t i, std::size_t j) {
+    double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
+    box.minimum_image(dx, dy);
+    const double reach = p.a[i] + p.a[j];
+    if (dx * dx + dy * dy > reach * reach) return false;
+    const Vec2 ui{std::cos(p.theta[i]), std::sin(p.theta[i])};
+    const Vec2 uj{std::cos(p.theta[j]), std::sin(p.theta[j])};
+    return spine_distance({dx, dy}, ui, p.a[i], uj, p.a[j]).crossed;
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    bool placed = false;
+    for (std::int64_t tries = 0; tries < max_tries && !placed; ++tries) {
+      p.x[i] = rng.uniform() * L;
+      p.y[i] = rng.uniform() * L;
+      p.theta[i] = (rng.uniform() - 0.5) * std::numbers::pi;
+      if (amax == 0.0) { // disks: point spines never intersect
+        placed = true;
+        break;
+      }
+      bool ok = true;
+      if (grid) {
+        const auto [cx, cy] = cell_of(p.x[i], p.y[i]);
+        for (int oy = -1; oy <= 1 && ok; ++oy)
+          for (int ox = -1; ox <= 1 && ok; ++ox) {
+            const auto& c = cells[static_cast<std::size_t>(((cy + oy + nc) % nc) * nc +
+                                                           (cx + ox + nc) % nc)];
+            for (std::int32_t j : c)
+              if (intersects(i, static_cast<std::size_t>(j))) {
+                ok = false;
+                break;
+              }
+          }
+      } else {
+        for (std::size_t j = 0; j < i && ok; ++j) ok = !intersects(i, j);
+      }
+      placed = ok;
+    }
+    if (!placed)
+      throw PlacementError(fmt::format(
+          "random placement failed: particle {} of {} still intersects another spine after {} "
+          "tries; system.phi is too high for a random start at this alpha",
+          i + 1, n, max_tries));
+    if (grid) {
+      const auto [cx, cy] = cell_of(p.x[i], p.y[i]);
+      cells[static_cast<std::size_t>(cy * nc + cx)].push_back(static_cast<std::int32_t>(i));
+    }
+  }
+}
+
+} // namespace shearjam

@@ -1,0 +1,120 @@
+#include "shearjam/neighbor_list.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "shearjam/geometry.hpp"
+
+namespace shearjam {
+
+double NeighborList::list_range(const Particles& p) const {
+  double amax = 0.0, rmax = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    amax = std::max(amax, p.a[i]);
+    rmax = std::max(rmax, p.R[i]);
+  }
+  return 2.0 * amax + 2.0 * rmax + skin_;
+}
+
+bool NeighborList::valid(const Particles& p, double gamma_total) const {
+  const double dg = gamma_total - gamma_ref_;
+  const double adg = std::abs(dg);
+  double eps_max = 0.0;
+  const std::size_t n = p.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double dx = p.x[i] - xr_[i] - dg * yr_[i];
+    const double dy = p.y[i] - yr_[i];
+    const double eps =
+        std::sqrt(dx * dx + dy * dy) + p.a[i] * (std::abs(p.theta[i] - thr_[i]) + adg);
+    eps_max = std::max(eps_max, eps);
+  }
+  return 2.0 * eps_max + adg * (dmax_ + skin_) < skin_;
+}
+
+void NeighborList::on_wrap(std::size_t i, double ny, double nx, const Box& box,
+                           double gamma_total) {
+  // The particle moved by S = (-ny gamma L - nx L, -ny L). Shift the reference by S mapped back
+  // through the affine shear since the build so the non-affine displacement is unchanged.
+  const double dg = gamma_total - gamma_ref_;
+  yr_[i] -= ny * box.L;
+  xr_[i] += -ny * box.gamma * box.L - nx * box.L + dg * ny * box.L;
+}
+
+void NeighborList::build(const Particles& p, const Box& box, double gamma_total) {
+  const std::size_t n = p.size();
+  built_ = true;
+  ++builds_;
+  gamma_ref_ = gamma_total;
+  xr_ = p.x;
+  yr_ = p.y;
+  thr_ = p.theta;
+  ux_.resize(n);
+  uy_.resize(n);
+  double rmax = 0.0;
+  for (std::size_t i = 0; i < n; ++i) {
+    ux_[i] = std::cos(p.theta[i]);
+    uy_[i] = std::sin(p.theta[i]);
+    rmax = std::max(rmax, p.R[i]);
+  }
+  dmax_ = 2.0 * rmax;
+  const double rc = list_range(p); // centre-centre candidate range
+  start_.assign(n + 1, 0);
+  nbr_.clear();
+
+  auto consider = [&](std::size_t i, std::size_t j) {
+    double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
+    box.minimum_image(dx, dy);
+    const double reach = p.a[i] + p.a[j] + p.R[i] + p.R[j] + skin_;
+    if (dx * dx + dy * dy >= reach * reach) return false;
+    const double cut = p.R[i] + p.R[j] + skin_;
+    const SpineGeometry g = spine_distance({dx, dy}, {ux_[i], uy_[i]}, p.a[i], {ux_[j], uy_[j]},
+                                           p.a[j]);
+    return g.r2 < cut * cut;
+  };
+
+  // Cells in sheared coordinates (sx = x - gamma y): a pair within rc has |dsy| <= rc and
+  // |dsx| <= rc sqrt(1 + gamma^2), so 3x3 cells of at least that size cover it.
+  const double L = box.L;
+  const int ncy = static_cast<int>(std::floor(L / rc));
+  const int ncx = static_cast<int>(std::floor(L / (rc * std::sqrt(1.0 + box.gamma * box.gamma))));
+  if (ncx < 3 || ncy < 3) {
+    for (std::size_t i = 0; i < n; ++i) {
+      for (std::size_t j = i + 1; j < n; ++j)
+        if (consider(i, j)) nbr_.push_back(static_cast<std::int32_t>(j));
+      start_[i + 1] = static_cast<std::int32_t>(nbr_.size());
+    }
+    return;
+  }
+  const std::size_t ncell = static_cast<std::size_t>(ncx) * static_cast<std::size_t>(ncy);
+  cell_head_.assign(ncell, -1);
+  cell_next_.assign(n, -1);
+  cell_of_.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    double sy = p.y[i] - std::floor(p.y[i] / L) * L;
+    double sx = p.x[i] - box.gamma * p.y[i];
+    sx -= std::floor(sx / L) * L;
+    int cx = std::min(static_cast<int>(sx / L * ncx), ncx - 1);
+    int cy = std::min(static_cast<int>(sy / L * ncy), ncy - 1);
+    const auto c = static_cast<std::int32_t>(cy * ncx + cx);
+    cell_of_[i] = c;
+    cell_next_[i] = cell_head_[c];
+    cell_head_[c] = static_cast<std::int32_t>(i);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    const int cx = cell_of_[i] % ncx, cy = cell_of_[i] / ncx;
+    const std::size_t first = nbr_.size();
+    for (int oy = -1; oy <= 1; ++oy) {
+      const int yy = (cy + oy + ncy) % ncy;
+      for (int ox = -1; ox <= 1; ++ox) {
+        const int xx = (cx + ox + ncx) % ncx;
+        for (std::int32_t j = cell_head_[yy * ncx + xx]; j >= 0; j = cell_next_[j])
+          if (static_cast<std::size_t>(j) > i && consider(i, static_cast<std::size_t>(j)))
+            nbr_.push_back(j);
+      }
+    }
+    std::sort(nbr_.begin() + static_cast<std::ptrdiff_t>(first), nbr_.end());
+    start_[i + 1] = static_cast<std::int32_t>(nbr_.size());
+  }
+}
+
+} // namespace shearjam

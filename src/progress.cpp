@@ -1,0 +1,43 @@
+#include "shearjam/progress.hpp"
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+namespace shearjam {
+
+Progress::Progress(std::FILE* out, bool quiet)
+    : out_(out), quiet_(quiet), tty_(::isatty(::fileno(out)) != 0),
+      t0_(std::chrono::steady_clock::now()), last_(t0_) {}
+
+namespace {
+std::string hms(double s) {
+  if (!(s >= 0) || s > 1e9) return "--:--:--";
+  const long t = static_cast<long>(s);
+  return fmt::format("{:02d}:{:02d}:{:02d}", t / 3600, (t / 60) % 60, t % 60);
+}
+} // namespace
+
+void Progress::update(double strain, double total, long long steps, double pressure) {
+  if (quiet_) return;
+  const auto now = std::chrono::steady_clock::now();
+  const double since = std::chrono::duration<double>(now - last_).count();
+  if (since < (tty_ ? 0.5 : 30.0)) return;
+  last_ = now;
+  const double el = std::chrono::duration<double>(now - t0_).count();
+  const double sps = el > 0 ? static_cast<double>(steps) / el : 0.0;
+  const double eta = strain > 0 ? el * (total - strain) / strain : -1.0;
+  const auto line = fmt::format("strain {:.4f} / {:.4f} ({:5.1f}%)  {:.0f} steps/s  ETA {}  p = {:.4e}",
+                                strain, total, 100.0 * strain / total, sps, hms(eta), pressure);
+  if (tty_) fmt::print(out_, "\r{}\x1b[K", line);
+  else fmt::print(out_, "{}\n", line);
+  std::fflush(out_);
+}
+
+void Progress::finish(double strain, double total, long long steps) {
+  if (quiet_) return;
+  const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
+  fmt::print(out_, "{}done: strain {:.4f} / {:.4f}, {} steps in {:.1f} s ({:.0f} steps/s)\n",
+             tty_ ? "\r\x1b[K" : "", strain, total, steps, el, el > 0 ? static_cast<double>(steps) / el : 0.0);
+}
+
+} // namespace shearjam

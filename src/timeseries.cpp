@@ -1,0 +1,107 @@
+#include "shearjam/timeseries.hpp"
+
+#include <hdf5.h>
+#include <stdexcept>
+
+#include "shearjam/atomic_file.hpp"
+
+namespace shearjam {
+namespace {
+
+// RAII for HDF5 identifiers.
+struct H5Id {
+  hid_t id;
+  herr_t (*close)(hid_t);
+  H5Id(hid_t i, herr_t (*c)(hid_t)) : id(i), close(c) {
+    if (id < 0) throw std::runtime_error("HDF5 call failed");
+  }
+  ~H5Id() { close(id); }
+  H5Id(const H5Id&) = delete;
+  H5Id& operator=(const H5Id&) = delete;
+};
+
+void check(herr_t e) {
+  if (e < 0) throw std::runtime_error("HDF5 write failed");
+}
+
+void write_1d(hid_t file, const std::string& name, const double* data, hsize_t n) {
+  H5Id space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+  H5Id ds(H5Dcreate2(file, name.c_str(), H5T_IEEE_F64LE, space.id, H5P_DEFAULT, H5P_DEFAULT,
+                     H5P_DEFAULT),
+          H5Dclose);
+  if (n) check(H5Dwrite(ds.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data));
+}
+
+void write_1d_u8(hid_t file, const std::string& name, const unsigned char* data, hsize_t n) {
+  H5Id space(H5Screate_simple(1, &n, nullptr), H5Sclose);
+  H5Id ds(H5Dcreate2(file, name.c_str(), H5T_STD_U8LE, space.id, H5P_DEFAULT, H5P_DEFAULT,
+                     H5P_DEFAULT),
+          H5Dclose);
+  if (n) check(H5Dwrite(ds.id, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, data));
+}
+
+void write_attr(hid_t obj, const char* name, double v) {
+  H5Id space(H5Screate(H5S_SCALAR), H5Sclose);
+  H5Id at(H5Acreate2(obj, name, H5T_IEEE_F64LE, space.id, H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  check(H5Awrite(at.id, H5T_NATIVE_DOUBLE, &v));
+}
+
+} // namespace
+
+const std::vector<std::string>& timeseries_names() {
+  static const std::vector<std::string> names = {
+      "strain",   "p_el_xx",  "p_el_xy",  "p_el_yx", "p_el_yy", "p_dis_xx",        "p_dis_xy",
+      "p_dis_yx", "p_dis_yy", "p_xx",     "p_xy",    "p_yx",    "p_yy",            "p",
+      "sigma",    "sigma_xy", "N1",       "theta_minus_deg",    "eta",             "eta_p",
+      "mu",       "J",        "energy",   "Z",       "Z_tip_tip", "Z_tip_side",    "Z_side_side",
+      "S2",       "theta2_deg", "rotation_rate"};
+  return names;
+}
+
+std::vector<double> timeseries_row(const Sample& s, double rate) {
+  double pt[4];
+  for (int k = 0; k < 4; ++k) pt[k] = s.p_el[k] + s.p_dis[k];
+  const StressDerived d = derive_stress(pt, rate);
+  return {s.strain,     s.p_el[0],   s.p_el[1],   s.p_el[2],    s.p_el[3],        s.p_dis[0],
+          s.p_dis[1],   s.p_dis[2],  s.p_dis[3],  pt[0],        pt[1],            pt[2],
+          pt[3],        d.p,         d.sigma,     d.sigma_xy,   d.N1,             d.theta_minus_deg,
+          d.eta,        d.eta_p,     d.mu,        d.J,          s.energy,         s.Z,
+          s.contacts[0], s.contacts[1], s.contacts[2], nematic_S2(s.nematic_c, s.nematic_s),
+          nematic_theta2_deg(s.nematic_c, s.nematic_s), s.rotation_rate};
+}
+
+void write_timeseries(const std::string& path, const std::vector<Sample>& samples, double rate) {
+  const auto& names = timeseries_names();
+  std::vector<std::vector<double>> cols(names.size(), std::vector<double>(samples.size()));
+  for (std::size_t i = 0; i < samples.size(); ++i) {
+    const auto row = timeseries_row(samples[i], rate);
+    for (std::size_t k = 0; k < names.size(); ++k) cols[k][i] = row[k];
+  }
+  replace_file_atomic(path, [&](const std::string& tmp) {
+    H5Id file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    for (std::size_t k = 0; k < names.size(); ++k)
+      write_1d(file.id, names[k], cols[k].data(), samples.size());
+    write_attr(file.id, "rate", rate);
+  });
+}
+
+void write_configuration(const std::string& path, const Particles& p, const Box& box,
+                         double strain, long long step, double alpha) {
+  replace_file_atomic(path, [&](const std::string& tmp) {
+    H5Id file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    const hsize_t n = p.size();
+    write_1d(file.id, "x", p.x.data(), n);
+    write_1d(file.id, "y", p.y.data(), n);
+    write_1d(file.id, "theta", p.theta.data(), n);
+    write_1d(file.id, "R", p.R.data(), n);
+    write_1d(file.id, "a", p.a.data(), n);
+    write_1d_u8(file.id, "type", p.type.data(), n);
+    write_attr(file.id, "L", box.L);
+    write_attr(file.id, "gamma", box.gamma);
+    write_attr(file.id, "strain", strain);
+    write_attr(file.id, "step", static_cast<double>(step));
+    write_attr(file.id, "alpha", alpha);
+  });
+}
+
+} // namespace shearjam
