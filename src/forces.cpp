@@ -10,61 +10,75 @@ namespace {
 // Disks: the spine distance is the centre distance; contacts are all tip-tip.
 template <bool Totals>
 void disk_loop(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
-               ForceTotals& tot) {
+               ForceTotals& tot, std::vector<ContactRecord>* rec) {
   const std::int32_t* start = nl.start().data();
   const std::int32_t* nbr = nl.nbr().data();
   const double *x = p.x.data(), *y = p.y.data(), *R = p.R.data();
   double *fx = f.fx.data(), *fy = f.fy.data();
   const std::size_t n = p.size();
+  // Locals, not members reached through references: stores through fx/fy could alias those,
+  // which would force a reload of every one of them on every pair.
+  const Box bx = box;
+  double vir[4] = {0, 0, 0, 0}, energy = 0.0;
+  std::int64_t contacts = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double xi = x[i], yi = y[i], Ri = R[i];
     double fxi = 0.0, fyi = 0.0;
     for (std::int32_t k = start[i]; k < start[i + 1]; ++k) {
       const std::int32_t j = nbr[k];
       double dx = xi - x[j], dy = yi - y[j];
-      box.minimum_image(dx, dy);
+      bx.minimum_image_near(dx, dy);
       const double dij = Ri + R[j];
       const double r2 = dx * dx + dy * dy;
-      if (r2 >= dij * dij) continue;
-      if (r2 == 0.0) {
-        if (tot.crossed++ == 0) {
-          tot.crossed_i = static_cast<std::int32_t>(i);
-          tot.crossed_j = j;
-        }
-        continue;
-      }
+      // Branch-free: about half the listed pairs touch, so a branch here mispredicts often.
+      // Coincident centres (r = 0) have no defined normal and are reported as a blow-up.
       const double r = std::sqrt(r2);
-      const double overlap = 1.0 - r / dij;
-      const double c = overlap / (dij * r); // |F| / r
+      const double overlap = std::max(0.0, 1.0 - r / dij);
+      const double c = overlap / (dij * std::max(r, 1e-300)); // |F| / r
       const double gx = c * dx, gy = c * dy;
       fxi += gx;
       fyi += gy;
       fx[j] -= gx;
       fy[j] -= gy;
+      if (r2 == 0.0) [[unlikely]] {
+        if (tot.crossed++ == 0) {
+          tot.crossed_i = static_cast<std::int32_t>(i);
+          tot.crossed_j = j;
+        }
+      }
       if constexpr (Totals) {
-        tot.virial[0] += dx * gx;
-        tot.virial[1] += dx * gy;
-        tot.virial[2] += dy * gx;
-        tot.virial[3] += dy * gy;
-        tot.energy += 0.5 * overlap * overlap;
-        ++tot.contacts;
-        ++tot.by_type[0];
+        vir[0] += dx * gx;
+        vir[1] += dx * gy;
+        vir[2] += dy * gx;
+        vir[3] += dy * gy;
+        energy += 0.5 * overlap * overlap;
+        contacts += overlap > 0.0;
+        if (rec && overlap > 0.0)
+          rec->push_back({static_cast<std::int32_t>(i), j, ContactType::TipTip, dx, dy, gx, gy,
+                          0.0, 0.0});
       }
     }
     fx[i] += fxi;
     fy[i] += fyi;
   }
+  for (int k = 0; k < 4; ++k) tot.virial[k] = vir[k];
+  tot.energy = energy;
+  tot.contacts = contacts;
+  tot.by_type[0] = contacts;
 }
 
 template <bool Totals>
 void rod_loop(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
-              ForceTotals& tot) {
+              ForceTotals& tot, std::vector<ContactRecord>* rec) {
   const std::int32_t* start = nl.start().data();
   const std::int32_t* nbr = nl.nbr().data();
   const double *x = p.x.data(), *y = p.y.data(), *R = p.R.data(), *a = p.a.data();
   const double *ux = f.ux.data(), *uy = f.uy.data();
   double *fx = f.fx.data(), *fy = f.fy.data(), *tau = f.tau.data();
   const std::size_t n = p.size();
+  const Box bx = box; // locals: see disk_loop
+  double vir[4] = {0, 0, 0, 0}, energy = 0.0;
+  std::int64_t by_type[3] = {0, 0, 0};
   for (std::size_t i = 0; i < n; ++i) {
     const double xi = x[i], yi = y[i], Ri = R[i], ai = a[i];
     const Vec2 ui{ux[i], uy[i]};
@@ -72,10 +86,10 @@ void rod_loop(const Particles& p, const Box& box, const NeighborList& nl, ForceF
     for (std::int32_t k = start[i]; k < start[i + 1]; ++k) {
       const std::int32_t j = nbr[k];
       double dx = xi - x[j], dy = yi - y[j];
-      box.minimum_image(dx, dy);
+      bx.minimum_image_near(dx, dy);
       const double reach = ai + a[j] + Ri + R[j];
       if (dx * dx + dy * dy >= reach * reach) continue;
-      const PairForce pf = pair_force({dx, dy}, ui, ai, Ri, {ux[j], uy[j]}, a[j], R[j]);
+      const PairForce pf = pair_force({dx, dy}, ui, ai, Ri, {ux[j], uy[j]}, a[j], R[j], Totals);
       if (!pf.contact) continue;
       if (pf.crossed) {
         if (tot.crossed++ == 0) {
@@ -91,41 +105,53 @@ void rod_loop(const Particles& p, const Box& box, const NeighborList& nl, ForceF
       fy[j] -= pf.fy;
       tau[j] += pf.tau_j;
       if constexpr (Totals) {
-        tot.virial[0] += dx * pf.fx;
-        tot.virial[1] += dx * pf.fy;
-        tot.virial[2] += dy * pf.fx;
-        tot.virial[3] += dy * pf.fy;
-        tot.energy += pf.energy;
-        ++tot.contacts;
-        ++tot.by_type[static_cast<int>(pf.type)];
+        vir[0] += dx * pf.fx;
+        vir[1] += dx * pf.fy;
+        vir[2] += dy * pf.fx;
+        vir[3] += dy * pf.fy;
+        energy += pf.energy;
+        ++by_type[static_cast<int>(pf.type)];
+        if (rec)
+          rec->push_back({static_cast<std::int32_t>(i), j, pf.type, dx, dy, pf.fx, pf.fy, pf.s,
+                          pf.t});
       }
     }
     fx[i] += fxi;
     fy[i] += fyi;
     tau[i] += ti;
   }
+  for (int k = 0; k < 4; ++k) tot.virial[k] = vir[k];
+  tot.energy = energy;
+  for (int k = 0; k < 3; ++k) tot.by_type[k] = by_type[k];
+  tot.contacts = by_type[0] + by_type[1] + by_type[2];
 }
 
 } // namespace
 
-void compute_forces(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
-                    ForceTotals& tot, bool want_totals) {
+void spine_directions(const Particles& p, ForceField& f) {
   const std::size_t n = p.size();
+  f.disks = true;
+  for (std::size_t i = 0; i < n; ++i) f.disks = f.disks && p.a[i] == 0.0;
+  if (f.disks) return; // disks: orientation enters neither forces nor drag
+  for (std::size_t i = 0; i < n; ++i) ::sincos(p.theta[i], &f.uy[i], &f.ux[i]);
+}
+
+void compute_forces(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
+                    ForceTotals& tot, bool want_totals, std::vector<ContactRecord>* contacts) {
   tot = ForceTotals{};
+  if (contacts) contacts->clear();
+  if (!want_totals) contacts = nullptr;
   std::fill(f.fx.begin(), f.fx.end(), 0.0);
   std::fill(f.fy.begin(), f.fy.end(), 0.0);
   std::fill(f.tau.begin(), f.tau.end(), 0.0);
-  bool disks = true;
-  for (std::size_t i = 0; i < n; ++i) disks = disks && p.a[i] == 0.0;
-  if (disks) {
-    want_totals ? disk_loop<true>(p, box, nl, f, tot) : disk_loop<false>(p, box, nl, f, tot);
+  spine_directions(p, f);
+  if (f.disks) {
+    want_totals ? disk_loop<true>(p, box, nl, f, tot, contacts)
+                : disk_loop<false>(p, box, nl, f, tot, nullptr);
     return;
   }
-  for (std::size_t i = 0; i < n; ++i) {
-    f.ux[i] = std::cos(p.theta[i]);
-    f.uy[i] = std::sin(p.theta[i]);
-  }
-  want_totals ? rod_loop<true>(p, box, nl, f, tot) : rod_loop<false>(p, box, nl, f, tot);
+  want_totals ? rod_loop<true>(p, box, nl, f, tot, contacts)
+              : rod_loop<false>(p, box, nl, f, tot, nullptr);
 }
 
 } // namespace shearjam

@@ -18,12 +18,19 @@ void place_random(Particles& p, const Box& box, std::uint64_t seed, std::int64_t
   double amax = 0.0;
   for (double a : p.a) amax = std::max(amax, a);
   // Spines can only intersect when their centres are closer than a_i + a_j <= 2 amax, so a grid
-  // of cells at least that wide needs only the 3x3 neighbourhood.
-  const int nc = amax > 0.0 ? std::max(1, static_cast<int>(std::floor(L / (2.0 * amax)))) : 1;
+  // of cells at least that wide needs only the 3x3 neighbourhood. Cells are taken in sheared
+  // coordinates (x - gamma y, y), where the Lees-Edwards images form a plain square lattice;
+  // a distance D there spans at most D sqrt(1 + gamma^2) in the first coordinate.
+  const double reach = 2.0 * amax * std::sqrt(1.0 + box.gamma * box.gamma);
+  // At most ~2N cells: tiny spines (alpha -> 0) must not ask for a huge grid.
+  const int ncap = std::max(3, static_cast<int>(std::sqrt(2.0 * static_cast<double>(n))));
+  const int nc = amax > 0.0 ? std::clamp(static_cast<int>(std::floor(L / reach)), 1, ncap) : 1;
   const bool grid = nc >= 3;
   std::vector<std::vector<std::int32_t>> cells(grid ? static_cast<std::size_t>(nc * nc) : 1);
   auto cell_of = [&](double x, double y) {
-    const int cx = std::min(static_cast<int>(x / L * nc), nc - 1);
+    double sx = x - box.gamma * y;
+    sx -= std::floor(sx / L) * L;
+    const int cx = std::min(static_cast<int>(sx / L * nc), nc - 1);
     const int cy = std::min(static_cast<int>(y / L * nc), nc - 1);
     return std::pair{cx, cy};
   };

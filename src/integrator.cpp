@@ -14,7 +14,9 @@ void overdamped_velocities(const Particles& p, const ForceField& f, double rate,
     const double inv_a = 1.0 / p.area[i];
     vx[i] = rate * p.y[i] + f.fx[i] * inv_a;
     vy[i] = f.fy[i] * inv_a;
-    w[i] = -rate * drag_f(p.theta[i], p.I[i], p.dI[i]) + f.tau[i] * inv_a / p.I[i];
+    // f(theta) of Eq. 15 with cos 2theta = ux^2 - uy^2 from the pair loop's spine directions.
+    const double c2 = f.disks ? 0.0 : f.ux[i] * f.ux[i] - f.uy[i] * f.uy[i];
+    w[i] = -rate * 0.5 * (1.0 - p.dI[i] / p.I[i] * c2) + f.tau[i] * inv_a / p.I[i];
   }
 }
 

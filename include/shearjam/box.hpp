@@ -24,6 +24,18 @@ struct Box {
     dx -= std::nearbyint(dx / L) * L;
   }
 
+  // Branch-free minimum image for the pair loop, valid when |dy| < 3L/2 and, after the
+  // Lees-Edwards shift, |dx| < 3L/2: true for any two positions of wrapped particles moved by
+  // less than L/4 since their last wrap (the Heun predictor moves them by far less).
+  void minimum_image_near(double& dx, double& dy) const {
+    const double h = 0.5 * L;
+    const double ny = static_cast<double>(dy > h) - static_cast<double>(dy < -h);
+    dy -= ny * L;
+    dx -= ny * gamma * L;
+    const double nx = static_cast<double>(dx > h) - static_cast<double>(dx < -h);
+    dx -= nx * L;
+  }
+
   // Lattice periods removed by wrap(): the point moved by (-ny gamma L - nx L, -ny L).
   struct Shift {
     double ny = 0.0, nx = 0.0;

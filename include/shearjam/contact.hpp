@@ -22,7 +22,10 @@ struct PairForce {
 // (contact point - centre) x F, which equals s u_i x F because the two differ along F.
 // Energy per pair is (k_e/2)(1 - r/dij)^2 so that F = -grad U exactly (Eq. 4 with each pair
 // counted once; Eq. 5 fixes the normalisation).
-inline PairForce pair_force(Vec2 d, Vec2 ui, double ai, double Ri, Vec2 uj, double aj, double Rj) {
+// classify = false skips the contact type (left TipTip) except for nearly parallel spines,
+// where the side-side midpoint rule changes the force: the force is identical either way.
+inline PairForce pair_force(Vec2 d, Vec2 ui, double ai, double Ri, Vec2 uj, double aj, double Rj,
+                            bool classify = true) {
   PairForce p;
   const double dij = Ri + Rj;
   SpineGeometry g = spine_distance(d, ui, ai, uj, aj);
@@ -32,7 +35,8 @@ inline PairForce pair_force(Vec2 d, Vec2 ui, double ai, double Ri, Vec2 uj, doub
     return p;
   }
   if (g.r2 >= dij * dij) return p;
-  p.type = classify_contact(d, ui, ai, uj, aj, dij, g);
+  if (classify || std::abs(cross2(ui.x, ui.y, uj.x, uj.y)) <= kParallelTolerance)
+    p.type = classify_contact(d, ui, ai, uj, aj, dij, g);
   if (g.r2 >= dij * dij) return p; // the parallel-midpoint point can sit a hair further away
   p.contact = true;
   p.r = std::sqrt(g.r2);

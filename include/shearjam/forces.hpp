@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "shearjam/box.hpp"
+#include "shearjam/geometry.hpp"
 #include "shearjam/neighbor_list.hpp"
 #include "shearjam/particles.hpp"
 
@@ -14,10 +15,20 @@ namespace shearjam {
 // Per-particle elastic force and torque (output of the pair loop), plus scratch.
 struct ForceField {
   std::vector<double> fx, fy, tau; // elastic force (k_e/2R_s) and torque (k_e) on each particle
-  std::vector<double> ux, uy;      // spine directions cos(theta), sin(theta) (scratch)
+  std::vector<double> ux, uy;      // spine directions cos(theta), sin(theta); unset for disks
+  bool disks = false;              // all particles are disks (alpha = 0)
   void resize(std::size_t n) {
     for (auto* v : {&fx, &fy, &tau, &ux, &uy}) v->assign(n, 0.0);
   }
+};
+
+// One contact of an evaluation (recorded on request, for analysis and tests).
+struct ContactRecord {
+  std::int32_t i, j;         // i < j
+  ContactType type;
+  double dx, dy;             // minimum-image centre separation c_i - c_j
+  double fx, fy;             // elastic force on i
+  double s, t;               // closest points along the spines of i and j
 };
 
 // Totals of one evaluation.
@@ -30,9 +41,14 @@ struct ForceTotals {
   std::int32_t crossed_i = -1, crossed_j = -1; // first crossing pair found
 };
 
+// Fills f.ux, f.uy (and f.disks) from p.theta. Called by compute_forces.
+void spine_directions(const Particles& p, ForceField& f);
+
 // Evaluates all contacts of the listed pairs. p_el = virial / L^2 (Eq. 20). With
-// want_totals = false only forces and torques are computed (the Heun predictor stage).
+// want_totals = false only forces and torques are computed (the Heun predictor stage). With
+// want_totals and a non-null `contacts`, every contact is also recorded there (cleared first).
 void compute_forces(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
-                    ForceTotals& tot, bool want_totals = true);
+                    ForceTotals& tot, bool want_totals = true,
+                    std::vector<ContactRecord>* contacts = nullptr);
 
 } // namespace shearjam

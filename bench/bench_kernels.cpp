@@ -1,0 +1,52 @@
+// Kernel micro-benchmarks: the pair force and one full force evaluation.
+#include <benchmark/benchmark.h>
+#include <cmath>
+#include <vector>
+
+#include "bench_system.hpp"
+#include "shearjam/contact.hpp"
+#include "shearjam/random.hpp"
+
+using namespace shearjam;
+
+namespace {
+
+void BM_PairForceRods(benchmark::State& state) {
+  // Random overlapping rod pairs (alpha = 4, R = 0.5), cycled.
+  Rng rng(7);
+  struct P {
+    Vec2 d, ui, uj;
+  };
+  std::vector<P> pairs(4096);
+  for (auto& p : pairs) {
+    const double a = 2.0 * M_PI * rng.uniform(), b = M_PI * rng.uniform(), c = M_PI * rng.uniform();
+    const double r = 3.0 * rng.uniform();
+    p = {{r * std::cos(a), r * std::sin(a)}, {std::cos(b), std::sin(b)}, {std::cos(c), std::sin(c)}};
+  }
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const P& p = pairs[k++ & 4095];
+    benchmark::DoNotOptimize(pair_force(p.d, p.ui, 2.0, 0.5, p.uj, 2.0, 0.5));
+  }
+  state.SetItemsProcessed(state.iterations());
+}
+BENCHMARK(BM_PairForceRods);
+
+void force_eval(benchmark::State& state, double alpha, double phi) {
+  System s = bench::warmed_system(1024, alpha, phi, 20000);
+  ForceField f;
+  f.resize(s.particles.size());
+  ForceTotals tot;
+  for (auto _ : state) {
+    compute_forces(s.particles, s.box, s.nlist, f, tot, true);
+    benchmark::DoNotOptimize(tot.energy);
+  }
+  state.counters["pairs"] = static_cast<double>(s.nlist.pairs());
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(s.nlist.pairs()));
+}
+void BM_ForceEvalDisks(benchmark::State& st) { force_eval(st, 0.0, 0.84); }
+void BM_ForceEvalRods(benchmark::State& st) { force_eval(st, 4.0, 0.90); }
+BENCHMARK(BM_ForceEvalDisks)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ForceEvalRods)->Unit(benchmark::kMicrosecond);
+
+} // namespace

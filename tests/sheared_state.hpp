@@ -1,0 +1,28 @@
+#pragma once
+// Dense sheared configurations for tests: a System advanced from its random start.
+#include "shearjam/init.hpp"
+#include "shearjam/simulation.hpp"
+
+namespace testing_support {
+
+// N particles at (alpha, phi) sheared at `rate` for `steps` Heun steps from the random start.
+// Starting the step counter at start_strain / (rate dt) puts the Lees-Edwards offset anywhere.
+inline shearjam::System sheared(long N, double alpha, double phi, double rate, long steps,
+                                double start_strain = 0.0, long seed = 1) {
+  shearjam::Config c;
+  c.system.N = N;
+  c.system.alpha = alpha;
+  c.system.phi = phi;
+  c.system.seed = seed;
+  c.shear.rate = rate;
+  shearjam::System s(c);
+  s.step = std::llround(start_strain / (rate * c.integrator.dt));
+  // Re-place in the box at its starting offset, so no spines cross through the boundary.
+  s.box.gamma = shearjam::lees_edwards_offset(s.strain());
+  shearjam::place_random(s.particles, s.box, static_cast<std::uint64_t>(seed));
+  s.nlist.invalidate();
+  for (long k = 0; k < steps; ++k) s.advance(nullptr);
+  return s;
+}
+
+} // namespace testing_support

@@ -1,0 +1,74 @@
+// Validation 9: the production force path (Verlet list built with sheared cells, reused
+// across steps under the validity criterion) equals a plain O(N^2) all-images computation:
+// the same contact list and types, and forces, torques, virial and energy to 1e-10 of the
+// largest entry, at many steps of dense sheared runs that cross the Lees-Edwards reset.
+#include <gtest/gtest.h>
+
+#include "reference.hpp"
+#include "sheared_state.hpp"
+
+using namespace shearjam;
+
+class ForcePathVsAllPairs : public ::testing::TestWithParam<double> {};
+
+TEST_P(ForcePathVsAllPairs, ManySteps) {
+  const double alpha = GetParam();
+  const double phi = alpha == 0.0 ? 0.86 : 0.90;
+  // 1500 steps from strain 0.47 cross the offset reset at 0.5. Rate 1e-3 (1e-2 drives dense
+  // rods from a random start through each other, which the engine reports as a blow-up).
+  System s = testing_support::sheared(256, alpha, phi, 1e-3, 0, 0.47);
+  ForceField f;
+  f.resize(s.particles.size());
+  ForceTotals tot;
+  std::vector<ContactRecord> rec;
+  int checks = 0, resets_seen = 0;
+  double prev_gamma = s.box.gamma;
+  for (int k = 0; k <= 1500; ++k) {
+    if (k % 100 == 0) {
+      s.box.gamma = lees_edwards_offset(s.strain());
+      s.nlist.update(s.particles, s.box, s.strain());
+      compute_forces(s.particles, s.box, s.nlist, f, tot, true, &rec);
+      const ref::AllPairs r = ref::all_pairs(s.particles, s.box);
+      ASSERT_EQ(rec.size(), r.contacts.size()) << "step " << k;
+      for (const auto& c : rec) {
+        auto it = r.contacts.find({c.i, c.j});
+        ASSERT_NE(it, r.contacts.end()) << "contact " << c.i << "-" << c.j << " missing in reference";
+        EXPECT_EQ(it->second, c.type);
+      }
+      double scale = 0.0;
+      for (std::size_t i = 0; i < f.fx.size(); ++i)
+        scale = std::max({scale, std::abs(r.fx[i]), std::abs(r.fy[i]), std::abs(r.tau[i])});
+      ASSERT_GT(scale, 0.0);
+      for (std::size_t i = 0; i < f.fx.size(); ++i) {
+        EXPECT_NEAR(f.fx[i], r.fx[i], 1e-10 * scale);
+        EXPECT_NEAR(f.fy[i], r.fy[i], 1e-10 * scale);
+        EXPECT_NEAR(f.tau[i], r.tau[i], 1e-10 * scale);
+      }
+      double vscale = 0.0;
+      for (double v : r.virial) vscale = std::max(vscale, std::abs(v));
+      for (int c = 0; c < 4; ++c) EXPECT_NEAR(tot.virial[c], r.virial[c], 1e-10 * vscale);
+      EXPECT_NEAR(tot.energy, r.energy, 1e-10 * r.energy);
+      ++checks;
+    }
+    s.advance(nullptr);
+    resets_seen += s.box.gamma < prev_gamma;
+    prev_gamma = s.box.gamma;
+  }
+  EXPECT_EQ(checks, 16);
+  EXPECT_GE(resets_seen, 1);
+  EXPECT_GT(s.nlist.builds(), 1u);
+}
+
+INSTANTIATE_TEST_SUITE_P(Alphas, ForcePathVsAllPairs, ::testing::Values(0.0, 0.01, 1.0, 4.0));
+
+TEST(NeighborList, SmallBoxFallsBackToAllPairs) {
+  // 16 rods: fewer than 3 cells per side, so the build is O(N^2); results must still match.
+  System s = testing_support::sheared(16, 1.0, 0.5, 1e-2, 200, 0.2);
+  ForceField f;
+  f.resize(s.particles.size());
+  ForceTotals tot;
+  compute_forces(s.particles, s.box, s.nlist, f, tot, true);
+  const ref::AllPairs r = ref::all_pairs(s.particles, s.box);
+  EXPECT_EQ(tot.contacts, static_cast<std::int64_t>(r.contacts.size()));
+  for (std::size_t i = 0; i < f.fx.size(); ++i) EXPECT_NEAR(f.fx[i], r.fx[i], 1e-12);
+}

@@ -1,0 +1,55 @@
+// Long validation (ctest label "validation", `make validation`): error bars checked against
+// the scatter of independent seeds. Eight independent runs of one state point; the reported
+// blocking errors must be consistent with the seed-to-seed spread of the means
+// (chi^2 of the means about their weighted average within the 0.5%-99.5% band for 7 dof).
+#include <gtest/gtest.h>
+
+#include "shearjam/simulation.hpp"
+#include "shearjam/summary.hpp"
+
+using namespace shearjam;
+
+TEST(ErrorBars, ConsistentWithIndependentSeeds) {
+  const int seeds = 8;
+  std::vector<double> mp, ep, mz, ez;
+  for (int seed = 1; seed <= seeds; ++seed) {
+    Config c;
+    c.system.N = 256;
+    c.system.alpha = 1.0;
+    c.system.phi = 0.84;
+    c.system.seed = seed;
+    c.shear.rate = 1e-3;
+    System s(c);
+    std::vector<Sample> samples;
+    const long every = steps_for(0.01, c.shear.rate, c.integrator.dt);
+    const long total = steps_for(24.0, c.shear.rate, c.integrator.dt);
+    for (long k = 1; k <= total; ++k) {
+      if (k % every == 0) {
+        samples.emplace_back();
+        s.advance(&samples.back());
+      } else {
+        s.advance(nullptr);
+      }
+    }
+    const auto o = steady_state_observables(samples, 4.0, c.shear.rate);
+    mp.push_back(o["p"]["mean"]);
+    ep.push_back(o["p"]["err"]);
+    mz.push_back(o["Z"]["mean"]);
+    ez.push_back(o["Z"]["err"]);
+  }
+  auto chi2 = [](const std::vector<double>& m, const std::vector<double>& e) {
+    double sw = 0, swm = 0;
+    for (std::size_t i = 0; i < m.size(); ++i) sw += 1 / (e[i] * e[i]), swm += m[i] / (e[i] * e[i]);
+    const double mean = swm / sw;
+    double c = 0;
+    for (std::size_t i = 0; i < m.size(); ++i) c += std::pow((m[i] - mean) / e[i], 2);
+    return c;
+  };
+  // chi^2 quantiles for 7 dof: 0.5% -> 0.989, 99.5% -> 20.28
+  const double cp = chi2(mp, ep), cz = chi2(mz, ez);
+  EXPECT_GT(cp, 0.989);
+  EXPECT_LT(cp, 20.28);
+  EXPECT_GT(cz, 0.989);
+  EXPECT_LT(cz, 20.28);
+  std::printf("chi2/7: p %.3f  Z %.3f\n", cp / 7, cz / 7);
+}
