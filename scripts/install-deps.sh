@@ -4,7 +4,7 @@
 set -euo pipefail
 pkgs=(
   g++ cmake make pkg-config
-  libeigen3-dev libtomlplusplus-dev libcli11-dev libhdf5-dev libfmt-dev nlohmann-json3-dev
+  libtomlplusplus-dev libcli11-dev libhdf5-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libbenchmark-dev
   python3-numpy python3-h5py
 )

@@ -18,7 +18,7 @@ void disk_loop(const Particles& p, const Box& box, const NeighborList& nl, Force
   const std::size_t n = p.size();
   // Locals, not members reached through references: stores through fx/fy could alias those,
   // which would force a reload of every one of them on every pair.
-  const Box bx = box;
+  const double L = box.L, inv_L = 1.0 / box.L, gL = box.gamma * box.L;
   double vir[4] = {0, 0, 0, 0}, energy = 0.0;
   std::int64_t contacts = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -27,14 +27,15 @@ void disk_loop(const Particles& p, const Box& box, const NeighborList& nl, Force
     for (std::int32_t k = start[i]; k < start[i + 1]; ++k) {
       const std::int32_t j = nbr[k];
       double dx = xi - x[j], dy = yi - y[j];
-      bx.minimum_image_near(dx, dy);
+      Box::minimum_image(dx, dy, L, inv_L, gL);
       const double dij = Ri + R[j];
       const double r2 = dx * dx + dy * dy;
       // Branch-free: about half the listed pairs touch, so a branch here mispredicts often.
       // Coincident centres (r = 0) have no defined normal and are reported as a blow-up.
-      const double r = std::sqrt(r2);
-      const double overlap = std::max(0.0, 1.0 - r / dij);
-      const double c = overlap / (dij * std::max(r, 1e-300)); // |F| / r
+      // One division: inv = 1/(dij r); overlap = 1 - r/dij = 1 - r^2 inv; |F|/r = overlap inv.
+      const double inv = 1.0 / (dij * std::max(std::sqrt(r2), 1e-300));
+      const double overlap = std::max(0.0, 1.0 - r2 * inv);
+      const double c = overlap * inv;
       const double gx = c * dx, gy = c * dy;
       fxi += gx;
       fyi += gy;
@@ -76,7 +77,7 @@ void rod_loop(const Particles& p, const Box& box, const NeighborList& nl, ForceF
   const double *ux = f.ux.data(), *uy = f.uy.data();
   double *fx = f.fx.data(), *fy = f.fy.data(), *tau = f.tau.data();
   const std::size_t n = p.size();
-  const Box bx = box; // locals: see disk_loop
+  const double L = box.L, inv_L = 1.0 / box.L, gL = box.gamma * box.L; // locals: see disk_loop
   double vir[4] = {0, 0, 0, 0}, energy = 0.0;
   std::int64_t by_type[3] = {0, 0, 0};
   for (std::size_t i = 0; i < n; ++i) {
@@ -86,7 +87,7 @@ void rod_loop(const Particles& p, const Box& box, const NeighborList& nl, ForceF
     for (std::int32_t k = start[i]; k < start[i + 1]; ++k) {
       const std::int32_t j = nbr[k];
       double dx = xi - x[j], dy = yi - y[j];
-      bx.minimum_image_near(dx, dy);
+      Box::minimum_image(dx, dy, L, inv_L, gL);
       const double reach = ai + a[j] + Ri + R[j];
       if (dx * dx + dy * dy >= reach * reach) continue;
       const PairForce pf = pair_force({dx, dy}, ui, ai, Ri, {ux[j], uy[j]}, a[j], R[j], Totals);

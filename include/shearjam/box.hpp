@@ -17,23 +17,22 @@ struct Box {
 
   // Minimum-image separation of (dx, dy), in place. Exact whenever the true minimum image is
   // shorter than L/2 (the image lattice has shortest vector L), for any |gamma| <= 1/2 + eps.
-  void minimum_image(double& dx, double& dy) const {
-    const double ny = std::nearbyint(dy / L);
+  void minimum_image(double& dx, double& dy) const { minimum_image(dx, dy, L, 1.0 / L, gamma * L); }
+
+  // The same with 1/L and gamma L precomputed, for the pair loop.
+  static void minimum_image(double& dx, double& dy, double L, double inv_L, double gamma_L) {
+    const double ny = round_nearest(dy * inv_L);
     dy -= ny * L;
-    dx -= ny * gamma * L;
-    dx -= std::nearbyint(dx / L) * L;
+    dx -= ny * gamma_L;
+    dx -= round_nearest(dx * inv_L) * L;
   }
 
-  // Branch-free minimum image for the pair loop, valid when |dy| < 3L/2 and, after the
-  // Lees-Edwards shift, |dx| < 3L/2: true for any two positions of wrapped particles moved by
-  // less than L/4 since their last wrap (the Heun predictor moves them by far less).
-  void minimum_image_near(double& dx, double& dy) const {
-    const double h = 0.5 * L;
-    const double ny = static_cast<double>(dy > h) - static_cast<double>(dy < -h);
-    dy -= ny * L;
-    dx -= ny * gamma * L;
-    const double nx = static_cast<double>(dx > h) - static_cast<double>(dx < -h);
-    dx -= nx * L;
+  // Round to nearest, ties to even, exactly like nearbyint for |x| < 2^51, in two additions:
+  // baseline x86-64 has no rounding instruction, and libm's nearbyint is a function call.
+  // (Not folded by the compiler: that would need -ffast-math's reassociation.)
+  static double round_nearest(double x) {
+    constexpr double kMagic = 0x1.8p52;
+    return (x + kMagic) - kMagic;
   }
 
   // Lattice periods removed by wrap(): the point moved by (-ny gamma L - nx L, -ny L).

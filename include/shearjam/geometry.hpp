@@ -41,39 +41,41 @@ inline double cross2(double ax, double ay, double bx, double by) { return ax * b
 // Shortest distance between spine i (centre d, direction ui, half-length ai >= 0) and spine j
 // (centre 0, direction uj, half-length aj >= 0). In 2D two non-intersecting segments are
 // closest at an end point of one of them, so the minimum over the four tip-to-segment
-// distances is exact; intersection is detected separately with orientation tests.
-// Ties are broken deterministically (first minimum found wins).
+// distances is exact. Everything is expressed through six scalars of the pair: for a tip at
+// signed offset, its distance to the other spine is perp^2 + (along - clamp(along))^2, and the
+// spines cross exactly when the tips of each lie strictly on opposite sides of the other's
+// line (perpendicular offsets of opposite sign). Ties go to the first minimum found.
 inline SpineGeometry spine_distance(Vec2 d, Vec2 ui, double ai, Vec2 uj, double aj) {
+  const double di = d.x * ui.x + d.y * ui.y;       // d . u_i
+  const double dj = d.x * uj.x + d.y * uj.y;       // d . u_j
+  const double c = ui.x * uj.x + ui.y * uj.y;      // u_i . u_j
+  const double xj = cross2(uj.x, uj.y, d.x, d.y);  // u_j x d: offset of c_i from line j
+  const double xi = cross2(ui.x, ui.y, d.x, d.y);  // u_i x d
+  const double sn = cross2(uj.x, uj.y, ui.x, ui.y); // u_j x u_i
+  // tips of i (c_i +- ai u_i) against spine j
+  const double tp = dj + ai * c, tm = dj - ai * c;       // along j
+  const double pp = xj + ai * sn, pm = xj - ai * sn;     // perpendicular to j
+  const double tpc = clamp_abs(tp, aj), tmc = clamp_abs(tm, aj);
+  const double rp = pp * pp + (tp - tpc) * (tp - tpc);
+  const double rm = pm * pm + (tm - tmc) * (tm - tmc);
+  // tips of j (+- aj u_j) against spine i, relative to c_i
+  const double sp = aj * c - di, sm = -aj * c - di;      // along i
+  const double qp = -aj * sn - xi, qm = aj * sn - xi;    // perpendicular to i (u_i x (q - c_i))
+  const double spc = clamp_abs(sp, ai), smc = clamp_abs(sm, ai);
+  const double rq = qp * qp + (sp - spc) * (sp - spc);
+  const double rn = qm * qm + (sm - smc) * (sm - smc);
+  // Branch-free selection: which tip wins is data dependent and would mispredict often.
   SpineGeometry g;
-  g.r2 = INFINITY;
-  for (double sg : {-1.0, 1.0}) { // tips of i against spine j
-    const double px = d.x + sg * ai * ui.x, py = d.y + sg * ai * ui.y;
-    const double tt = clamp_abs(px * uj.x + py * uj.y, aj);
-    const double ex = px - tt * uj.x, ey = py - tt * uj.y;
-    const double r2 = ex * ex + ey * ey;
-    if (r2 < g.r2) {
-      g.r2 = r2;
-      g.s = sg * ai;
-      g.t = tt;
-    }
-  }
-  for (double sg : {-1.0, 1.0}) { // tips of j against spine i
-    const double qx = sg * aj * uj.x - d.x, qy = sg * aj * uj.y - d.y; // q - c_i
-    const double ss = clamp_abs(qx * ui.x + qy * ui.y, ai);
-    const double ex = ss * ui.x - qx, ey = ss * ui.y - qy;
-    const double r2 = ex * ex + ey * ey;
-    if (r2 < g.r2) {
-      g.r2 = r2;
-      g.s = ss;
-      g.t = sg * aj;
-    }
-  }
-  // Proper crossing: the tips of each spine lie strictly on opposite sides of the other's line.
-  const double c1 = cross2(uj.x, uj.y, d.x + ai * ui.x, d.y + ai * ui.y);
-  const double c2 = cross2(uj.x, uj.y, d.x - ai * ui.x, d.y - ai * ui.y);
-  const double c3 = cross2(ui.x, ui.y, aj * uj.x - d.x, aj * uj.y - d.y);
-  const double c4 = cross2(ui.x, ui.y, -aj * uj.x - d.x, -aj * uj.y - d.y);
-  if ((c1 * c2 < 0.0 && c3 * c4 < 0.0) || g.r2 == 0.0) {
+  g.r2 = rm;
+  g.s = -ai;
+  g.t = tmc;
+  bool b = rp < g.r2;
+  g.r2 = b ? rp : g.r2, g.s = b ? ai : g.s, g.t = b ? tpc : g.t;
+  b = rn < g.r2;
+  g.r2 = b ? rn : g.r2, g.s = b ? smc : g.s, g.t = b ? -aj : g.t;
+  b = rq < g.r2;
+  g.r2 = b ? rq : g.r2, g.s = b ? spc : g.s, g.t = b ? aj : g.t;
+  if ((pp * pm < 0.0 && qp * qm < 0.0) || g.r2 == 0.0) {
     g.crossed = true;
     g.r2 = 0.0;
   }

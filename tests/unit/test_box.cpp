@@ -25,16 +25,15 @@ TEST(Box, MinimumImageMatchesLatticeSearch) {
       EXPECT_NEAR(mx, bx, 1e-12);
       EXPECT_NEAR(my, by, 1e-12);
     }
-    // The branch-free variant agrees for separations of wrapped positions.
-    if (std::abs(dy) < 1.4 * b.L && std::abs(dx) < 0.9 * b.L) {
-      double nx = dx, ny = dy;
-      b.minimum_image_near(nx, ny);
-      if (b2 < 0.25 * b.L * b.L) {
-        EXPECT_NEAR(nx, bx, 1e-12);
-        EXPECT_NEAR(ny, by, 1e-12);
-      }
-    }
+    // The rounding used agrees with nearbyint.
+    const double q = 1e3 * (rng.uniform() - 0.5);
+    EXPECT_EQ(Box::round_nearest(q), std::nearbyint(q));
   }
+}
+
+TEST(Box, RoundNearestTiesToEven) {
+  for (double v : {0.5, 1.5, 2.5, -0.5, -1.5, 0.49999999999999994, 1e15 + 0.5, -3.0})
+    EXPECT_EQ(Box::round_nearest(v), std::nearbyint(v)) << v;
 }
 
 TEST(Box, LeesEdwardsOffsetInHalfOpenInterval) {
