@@ -16,7 +16,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 
 add_library(shearjam_warnings INTERFACE)
-target_compile_options(shearjam_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow)
+# -ffp-contract=off: no fused multiply-add contraction, so results do not depend on the
+# instruction set a binary (or a multiversioned function) was compiled for. A run can then be
+# checkpointed on one cluster node and resumed bit for bit on another.
+target_compile_options(shearjam_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off)
 if(SHEARJAM_SANITIZE)
   target_compile_options(shearjam_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(shearjam_warnings INTERFACE -fsanitize=address,undefined)

@@ -7,9 +7,20 @@
 namespace shearjam {
 namespace {
 
+// The pair loops are compiled twice, for baseline x86-64 and for x86-64-v3 (AVX2, BMI), and
+// the loader picks one per process. Results are bit-identical on both paths: -ffp-contract=off
+// forbids FMA contraction (guarded by Build.NoFusedMultiplyAddContraction), and both use the
+// same scalar IEEE double arithmetic.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
+    !defined(SHEARJAM_NO_MULTIVERSION)
+#define SHEARJAM_MULTIVERSION __attribute__((target_clones("default", "arch=x86-64-v3")))
+#else
+#define SHEARJAM_MULTIVERSION
+#endif
+
 // Disks: the spine distance is the centre distance; contacts are all tip-tip.
 template <bool Totals>
-void disk_loop(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
+SHEARJAM_MULTIVERSION void disk_loop(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
                ForceTotals& tot, std::vector<ContactRecord>* rec) {
   const std::int32_t* start = nl.start().data();
   const std::int32_t* nbr = nl.nbr().data();
@@ -69,7 +80,7 @@ void disk_loop(const Particles& p, const Box& box, const NeighborList& nl, Force
 }
 
 template <bool Totals>
-void rod_loop(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
+SHEARJAM_MULTIVERSION void rod_loop(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
               ForceTotals& tot, std::vector<ContactRecord>* rec) {
   const std::int32_t* start = nl.start().data();
   const std::int32_t* nbr = nl.nbr().data();

@@ -11,7 +11,8 @@
 
 namespace shearjam {
 
-void place_random(Particles& p, const Box& box, std::uint64_t seed, std::int64_t max_tries) {
+void place_random(Particles& p, const Box& box, std::uint64_t seed, double min_gap,
+                  std::int64_t max_tries) {
   Rng rng(seed);
   const std::size_t n = p.size();
   const double L = box.L;
@@ -21,10 +22,13 @@ void place_random(Particles& p, const Box& box, std::uint64_t seed, std::int64_t
   // of cells at least that wide needs only the 3x3 neighbourhood. Cells are taken in sheared
   // coordinates (x - gamma y, y), where the Lees-Edwards images form a plain square lattice;
   // a distance D there spans at most D sqrt(1 + gamma^2) in the first coordinate.
-  const double reach = 2.0 * amax * std::sqrt(1.0 + box.gamma * box.gamma);
+  double rmax = 0.0;
+  for (double r : p.R) rmax = std::max(rmax, r);
+  const double reach = (2.0 * amax + 2.0 * min_gap * rmax) * std::sqrt(1.0 + box.gamma * box.gamma);
   // At most ~2N cells: tiny spines (alpha -> 0) must not ask for a huge grid.
   const int ncap = std::max(3, static_cast<int>(std::sqrt(2.0 * static_cast<double>(n))));
-  const int nc = amax > 0.0 ? std::clamp(static_cast<int>(std::floor(L / reach)), 1, ncap) : 1;
+  const bool any_check = amax > 0.0 || min_gap > 0.0;
+  const int nc = any_check ? std::clamp(static_cast<int>(std::floor(L / reach)), 1, ncap) : 1;
   const bool grid = nc >= 3;
   std::vector<std::vector<std::int32_t>> cells(grid ? static_cast<std::size_t>(nc * nc) : 1);
   auto cell_of = [&](double x, double y) {
@@ -37,11 +41,13 @@ void place_random(Particles& p, const Box& box, std::uint64_t seed, std::int64_t
   auto intersects = [&](std::size_t i, std::size_t j) {
     double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
     box.minimum_image(dx, dy);
-    const double reach = p.a[i] + p.a[j];
-    if (dx * dx + dy * dy > reach * reach) return false;
+    const double reach = p.a[i] + p.a[j] + min_gap * (p.R[i] + p.R[j]);
+    if (dx * dx + dy * dy >= reach * reach) return false;
     const Vec2 ui{std::cos(p.theta[i]), std::sin(p.theta[i])};
     const Vec2 uj{std::cos(p.theta[j]), std::sin(p.theta[j])};
-    return spine_distance({dx, dy}, ui, p.a[i], uj, p.a[j]).crossed;
+    const SpineGeometry g = spine_distance({dx, dy}, ui, p.a[i], uj, p.a[j]);
+    const double gap = min_gap * (p.R[i] + p.R[j]);
+    return g.crossed || g.r2 < gap * gap;
   };
   for (std::size_t i = 0; i < n; ++i) {
     bool placed = false;
@@ -49,7 +55,7 @@ void place_random(Particles& p, const Box& box, std::uint64_t seed, std::int64_t
       p.x[i] = rng.uniform() * L;
       p.y[i] = rng.uniform() * L;
       p.theta[i] = (rng.uniform() - 0.5) * std::numbers::pi;
-      if (amax == 0.0) { // disks: point spines never intersect
+      if (!any_check) { // disks without clearance: point spines never intersect
         placed = true;
         break;
       }

@@ -33,7 +33,7 @@ System::System(const Config& c, double skin)
         "config: system.N = {} is too small for alpha = {} at phi = {}: the box side L = {:.3f} "
         "must exceed twice the interaction range {:.3f} (allowed: larger N or smaller alpha)",
         c.system.N, c.system.alpha, c.system.phi, box.L, range));
-  place_random(particles, box, static_cast<std::uint64_t>(c.system.seed));
+  place_random(particles, box, static_cast<std::uint64_t>(c.system.seed), kPlacementGap);
 }
 
 namespace {

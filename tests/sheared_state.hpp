@@ -19,7 +19,7 @@ inline shearjam::System sheared(long N, double alpha, double phi, double rate, l
   s.step = std::llround(start_strain / (rate * c.integrator.dt));
   // Re-place in the box at its starting offset, so no spines cross through the boundary.
   s.box.gamma = shearjam::lees_edwards_offset(s.strain());
-  shearjam::place_random(s.particles, s.box, static_cast<std::uint64_t>(seed));
+  shearjam::place_random(s.particles, s.box, static_cast<std::uint64_t>(seed), shearjam::kPlacementGap);
   s.nlist.invalidate();
   for (long k = 0; k < steps; ++k) s.advance(nullptr);
   return s;

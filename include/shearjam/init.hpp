@@ -10,13 +10,24 @@
 
 namespace shearjam {
 
+// Clearance of the random start: spines are placed at least kPlacementGap (R_i + R_j) apart
+// (overlaps of the rounded caps of up to 80% remain). The paper's rule, rejecting only spines
+// that intersect, leaves pairs with spine distance ~0: the contact force stays bounded as
+// r -> 0, so the first relaxation steps push some of them through each other. Measured at
+// alpha = 4, phi = 0.90, rate 1e-4 over the first 2000 steps: with no clearance 3 of 6 seeds
+// at N = 1024 and 3 of 4 at N = 4096 crossed; with 0.2, none of 8 (N = 1024), 4 (N = 4096)
+// and 3 (N = 16384). The steady state does not depend on the start (paper Sec. II A).
+inline constexpr double kPlacementGap = 0.2;
+
 class PlacementError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// Places all particles of p in the box (Lees-Edwards offset zero). At most max_tries attempts
-// per particle; throws PlacementError when a particle cannot be placed.
-void place_random(Particles& p, const Box& box, std::uint64_t seed,
+// Places all particles of p in the box (at its Lees-Edwards offset). A placement is retried
+// when its spine intersects a spine already placed (the paper's rule) or comes closer to one
+// than min_gap * (R_i + R_j), min_gap in [0, 1). At most max_tries attempts per particle;
+// throws PlacementError when a particle cannot be placed.
+void place_random(Particles& p, const Box& box, std::uint64_t seed, double min_gap,
                   std::int64_t max_tries = 1'000'000);
 
 } // namespace shearjam

@@ -68,3 +68,18 @@ TEST(Box, WrapIsALatticeShift) {
   b.wrap(x, y);
   EXPECT_LT(y, b.L);
 }
+
+// The build must not contract a*b + c into a fused multiply-add, even in code compiled for
+// AVX2/FMA machines (the multiversioned pair loops): otherwise results would depend on the
+// node a run executes on, and checkpoints could not be resumed bit for bit elsewhere.
+#if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__)
+__attribute__((target("arch=x86-64-v3"), noinline)) static double mul_add_v3(double a, double b,
+                                                                             double c) {
+  return a * b + c;
+}
+TEST(Build, NoFusedMultiplyAddContraction) {
+  volatile double a = 1.0 + 0x1p-30, b = 1.0 - 0x1p-30, c = -1.0;
+  // Exact a*b = 1 - 2^-60 rounds to 1, so unfused gives 0 and fused gives -2^-60.
+  EXPECT_EQ(mul_add_v3(a, b, c), 0.0);
+}
+#endif

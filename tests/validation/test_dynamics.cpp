@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 
 #include <numeric>
+#include <set>
 
 #include "sheared_state.hpp"
 #include "shearjam/summary.hpp"
@@ -37,38 +38,66 @@ double max_diff(const std::vector<double>& a, const std::vector<double>& b) {
 
 } // namespace
 
-// Heun is second order for a Lipschitz right-hand side. Disks (whose force has only a kink
-// where contacts open or close) must show it cleanly. For rods the elastic force jumps in
-// direction whenever the closest pair of spine points moves from one tip to another (the
-// energy is a minimum of smooth functions); near-parallel side-side contacts chatter between
-// their two tips at the step frequency, so the right-hand side is discontinuous and Heun is
-// limited to first order there. For rods we assert convergence only, and report the errors.
+// Heun is second order for a smooth right-hand side. For disks the force is smooth while the
+// contact network is fixed (it has a kink where a contact opens or closes, whose position on
+// the step grid makes the error jump about), so the order is measured over a window in which
+// the reference run keeps the same contacts, by a least-squares slope over four step sizes.
+// For rods the elastic force jumps in direction whenever the closest pair of spine points moves
+// from one tip to another (the energy is a minimum of smooth functions); near-parallel
+// side-side contacts chatter between their two tips at the step frequency, so the right-hand
+// side is discontinuous and Heun is limited to first order. For rods we assert convergence.
+namespace {
+std::set<std::pair<int, int>> contact_set(const System& s) {
+  System c = s;
+  ForceField f;
+  f.resize(c.particles.size());
+  ForceTotals t;
+  std::vector<ContactRecord> rec;
+  c.box.gamma = lees_edwards_offset(c.strain());
+  c.nlist.invalidate();
+  c.nlist.update(c.particles, c.box, c.strain());
+  compute_forces(c.particles, c.box, c.nlist, f, t, true, &rec);
+  std::set<std::pair<int, int>> out;
+  for (const auto& r : rec) out.insert({r.i, r.j});
+  return out;
+}
+} // namespace
+
 class HeunOrder : public ::testing::TestWithParam<std::tuple<double, double, double>> {};
 
 TEST_P(HeunOrder, GlobalError) {
   const auto [alpha, phi, T] = GetParam();
   System s0 = testing_support::sheared(64, alpha, phi, 1e-3, 30000); // strain 0.6: relaxed
-  const auto ref = state_after(s0, 0.02 / 128, T);
-  const double e1 = max_diff(state_after(s0, 0.02, T), ref);
-  const double e2 = max_diff(state_after(s0, 0.01, T), ref);
-  const double e3 = max_diff(state_after(s0, 0.005, T), ref);
-  ASSERT_GT(e3, 1e-13); // the test must not be trivially passing
-  std::printf("alpha %g: errors %.3e %.3e %.3e, ratios %.3f %.3f\n", alpha, e1, e2, e3, e1 / e2,
-              e2 / e3);
+  const double ref_dt = 0.02 / 256;
+  const auto ref = state_after(s0, ref_dt, T);
+  std::vector<double> dts = {0.02, 0.01, 0.005, 0.0025}, errs;
+  for (double dt : dts) errs.push_back(max_diff(state_after(s0, dt, T), ref));
+  ASSERT_GT(errs.back(), 1e-14); // the test must not be trivially passing
+  double sx = 0, sy = 0, sxx = 0, sxy = 0;
+  for (std::size_t k = 0; k < dts.size(); ++k) {
+    const double x = std::log(dts[k]), y = std::log(errs[k]);
+    sx += x, sy += y, sxx += x * x, sxy += x * y;
+  }
+  const double n = static_cast<double>(dts.size());
+  const double order = (n * sxy - sx * sy) / (n * sxx - sx * sx);
+  std::printf("alpha %g: errors %.3e %.3e %.3e %.3e, fitted order %.3f\n", alpha, errs[0],
+              errs[1], errs[2], errs[3], order);
   if (alpha == 0.0) {
-    // Second order: halving dt divides the error by 4; the observed order log2(ratio) must lie
-    // in [1.6, 2.5] (the dt^3 term still shifts it by a few tenths at dt = 0.02).
-    for (double r : {e1 / e2, e2 / e3}) {
-      EXPECT_GT(std::log2(r), 1.6);
-      EXPECT_LT(std::log2(r), 2.5);
-    }
+    // The window must not open or close contacts (checked on the reference end state).
+    System end = s0;
+    end.heun = Heun(ref_dt, end.config.shear.rate, end.particles.size());
+    end.step = std::llround(s0.strain() / (end.config.shear.rate * ref_dt));
+    end.nlist.invalidate();
+    for (long k = 0; k < std::lround(T / ref_dt); ++k) end.advance(nullptr);
+    ASSERT_EQ(contact_set(s0), contact_set(end)) << "window too long: contacts changed";
+    EXPECT_NEAR(order, 2.0, 0.2);
   } else {
-    EXPECT_LT(e3, e1);
+    EXPECT_LT(errs.back(), errs.front());
   }
 }
 
 INSTANTIATE_TEST_SUITE_P(Systems, HeunOrder,
-                         ::testing::Values(std::tuple{0.0, 0.86, 4.0}, std::tuple{0.0, 0.84, 8.0},
+                         ::testing::Values(std::tuple{0.0, 0.86, 1.0}, std::tuple{0.0, 0.90, 0.4},
                                            std::tuple{1.0, 0.86, 0.5}, std::tuple{4.0, 0.90, 0.5}));
 
 TEST(SteadyState, StressSymmetricAndForcesSumToZeroEveryStep) {
