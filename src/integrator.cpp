@@ -16,7 +16,7 @@ void overdamped_velocities(const Particles& p, const ForceField& f, double rate,
     vy[i] = f.fy[i] * inv_a;
     // f(theta) of Eq. 15 with cos 2theta = ux^2 - uy^2 from the pair loop's spine directions.
     const double c2 = f.disks ? 0.0 : f.ux[i] * f.ux[i] - f.uy[i] * f.uy[i];
-    w[i] = -rate * 0.5 * (1.0 - p.dI[i] / p.I[i] * c2) + f.tau[i] * inv_a / p.I[i];
+    w[i] = -rate * drag_f_cos2(c2, p.I[i], p.dI[i]) + f.tau[i] * inv_a / p.I[i];
   }
 }
 
@@ -25,8 +25,7 @@ Heun::Heun(double dt, double rate, std::size_t n) : dt_(dt), rate_(rate) {
   for (auto* v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_, &vx2_, &vy2_, &w2_}) v->assign(n, 0.0);
 }
 
-void Heun::check_crossed(const Particles& p, std::int64_t n) const {
-  (void)p;
+void Heun::check_crossed(std::int64_t n) const {
   if (tot_.crossed == 0) return;
   throw BlowUp(fmt::format("spines of particles {} and {} crossed (overlap too large) at step {}, "
                            "strain {:.6f}",
@@ -40,7 +39,7 @@ void Heun::first_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n,
   box.gamma = lees_edwards_offset(g);
   nl.update(p, box, g);
   compute_forces(p, box, nl, f_, tot_, sample != nullptr);
-  check_crossed(p, n);
+  check_crossed(n);
   overdamped_velocities(p, f_, rate_, vx1_.data(), vy1_.data(), w1_.data());
   if (sample) measure(p, box, tot_, w1_.data(), rate_, g, *sample);
 }
@@ -66,7 +65,7 @@ void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample
   box.gamma = lees_edwards_offset(g1);
   nl.update(p, box, g1);
   compute_forces(p, box, nl, f_, tot_, false);
-  check_crossed(p, n);
+  check_crossed(n);
   overdamped_velocities(p, f_, rate_, vx2_.data(), vy2_.data(), w2_.data());
   // corrector, then wrap into the primary cell
   const double h = 0.5 * dt_, L = box.L;

@@ -36,6 +36,23 @@ System::System(const Config& c, double skin)
   place_random(particles, box, static_cast<std::uint64_t>(c.system.seed), kPlacementGap);
 }
 
+void System::advance_sampled(std::int64_t end, std::int64_t every, std::vector<Sample>& out,
+                             const std::function<void(const System&)>& on_progress) {
+  while (step < end) {
+    if (step > 0 && step % every == 0) {
+      out.emplace_back();
+      advance(&out.back());
+    } else {
+      advance(nullptr);
+    }
+    if (on_progress && (step & 1023) == 0) on_progress(*this);
+  }
+  if (end > 0 && end % every == 0) { // the final configuration is a sample point too
+    out.emplace_back();
+    heun.sample_only(particles, box, nlist, step, out.back());
+  }
+}
+
 namespace {
 
 void prepare_out_dir(const fs::path& dir, bool force) {
@@ -67,22 +84,11 @@ nlohmann::json run(const Config& c, const RunOptions& opt) {
   samples.reserve(static_cast<std::size_t>(total / every + 1));
   Progress progress(stderr, opt.quiet);
   const auto t0 = std::chrono::steady_clock::now();
-  double last_p = 0.0;
-  while (sys.step < total) {
-    if (sys.step > 0 && sys.step % every == 0) {
-      samples.emplace_back();
-      sys.advance(&samples.back());
-      const Sample& s = samples.back();
-      last_p = 0.5 * (s.p_el[0] + s.p_el[3] + s.p_dis[0] + s.p_dis[3]);
-    } else {
-      sys.advance(nullptr);
-    }
-    if ((sys.step & 1023) == 0) progress.update(sys.strain(), total_strain, sys.step, last_p);
-  }
-  if (total % every == 0) { // the final configuration is a sample point too
-    samples.emplace_back();
-    sys.heun.sample_only(sys.particles, sys.box, sys.nlist, sys.step, samples.back());
-  }
+  sys.advance_sampled(total, every, samples, [&](const System& s) {
+    const Sample* last = samples.empty() ? nullptr : &samples.back();
+    const double p = last ? 0.5 * (last->p_el[0] + last->p_el[3] + last->p_dis[0] + last->p_dis[3]) : 0.0;
+    progress.update(s.strain(), total_strain, s.step, p);
+  });
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   progress.finish(sys.strain(), total_strain, sys.step);
 

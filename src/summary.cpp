@@ -47,10 +47,13 @@ nlohmann::json steady_state_observables(const std::vector<Sample>& samples, doub
   nlohmann::json out;
   // Block length for the derived quantities: the longest plateau block of their inputs.
   std::size_t bs = 1;
-  for (const auto* v : {&pxx, &pxy, &pyy}) bs = std::max(bs, blocked_mean(*v).block_size);
-  const std::vector<std::span<const double>> tensor = {pxx, pxy, pyx, pyy};
   bool tensor_converged = true;
-  for (const auto* v : {&pxx, &pxy, &pyy}) tensor_converged = tensor_converged && blocked_mean(*v).converged;
+  for (const auto* v : {&pxx, &pxy, &pyy}) {
+    const ErrorEstimate e = blocked_mean(*v);
+    bs = std::max(bs, e.block_size);
+    tensor_converged = tensor_converged && e.converged;
+  }
+  const std::vector<std::span<const double>> tensor = {pxx, pxy, pyx, pyy};
   auto derived = [&](const char* name, double StressDerived::*field) {
     ErrorEstimate e = jackknife(tensor, bs, [&](const std::vector<double>& m) {
       const double pt[4] = {m[0], m[1], m[2], m[3]};

@@ -6,9 +6,14 @@
 
 namespace shearjam {
 
+// f of Eq. 15 from cos(2 theta) (the pair loop has cos 2theta = ux^2 - uy^2 at hand).
+inline double drag_f_cos2(double cos2theta, double I, double dI) {
+  return 0.5 * (1.0 - (dI / I) * cos2theta);
+}
+
 // f(theta) of Eq. 15: the isolated-particle angular velocity is -rate * f(theta).
 inline double drag_f(double theta, double I, double dI) {
-  return 0.5 * (1.0 - (dI / I) * std::cos(2.0 * theta));
+  return drag_f_cos2(std::cos(2.0 * theta), I, dI);
 }
 
 // Dissipative force on a particle moving with centre velocity (vx, vy) at height y (Eq. 13).

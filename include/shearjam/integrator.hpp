@@ -52,7 +52,7 @@ public:
 
 private:
   void first_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample);
-  void check_crossed(const Particles& p, std::int64_t n) const;
+  void check_crossed(std::int64_t n) const;
 
   double dt_, rate_;
   ForceField f_;

@@ -1,6 +1,7 @@
 #pragma once
 // A sheared system built from a Config, and the run driver behind `shearjam run`.
 #include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -33,6 +34,12 @@ struct System {
 
   double strain() const { return heun.strain_at(step); }
   void advance(Sample* sample) { heun.step(particles, box, nlist, step++, sample); }
+
+  // Advances to step `end`, appending a Sample of every configuration whose step is a positive
+  // multiple of `every` (including `end` itself). on_progress, if given, is called every 1024
+  // steps.
+  void advance_sampled(std::int64_t end, std::int64_t every, std::vector<Sample>& out,
+                       const std::function<void(const System&)>& on_progress = {});
 };
 
 // Steps for a strain interval: round(strain / (rate dt)), at least 1.

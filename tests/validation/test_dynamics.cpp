@@ -136,14 +136,7 @@ TEST(SteadyState, DiluteLimitThetaMinusIs45Degrees) {
   System s(c);
   std::vector<Sample> samples;
   const long every = 50, steps = 200000; // strain 40, a sample each 0.01
-  for (long k = 1; k <= steps; ++k) {
-    if (k % every == 0) {
-      samples.emplace_back();
-      s.advance(&samples.back());
-    } else {
-      s.advance(nullptr);
-    }
-  }
+  s.advance_sampled(steps, every, samples);
   const auto obs = steady_state_observables(samples, 2.0, c.shear.rate);
   const double th = obs["theta_minus_deg"]["mean"], err = obs["theta_minus_deg"]["err"];
   EXPECT_NEAR(th, 45.0, std::max(1.0, 3 * err)) << "err " << err;

@@ -23,14 +23,7 @@ TEST(ErrorBars, ConsistentWithIndependentSeeds) {
     std::vector<Sample> samples;
     const long every = steps_for(0.01, c.shear.rate, c.integrator.dt);
     const long total = steps_for(24.0, c.shear.rate, c.integrator.dt);
-    for (long k = 1; k <= total; ++k) {
-      if (k % every == 0) {
-        samples.emplace_back();
-        s.advance(&samples.back());
-      } else {
-        s.advance(nullptr);
-      }
-    }
+    s.advance_sampled(total, every, samples);
     const auto o = steady_state_observables(samples, 4.0, c.shear.rate);
     mp.push_back(o["p"]["mean"]);
     ep.push_back(o["p"]["err"]);
