@@ -93,13 +93,18 @@ ErrorEstimate blocked_mean(std::span<const double> x) {
   for (std::size_t k = 0; k < usable; ++k) {
     double m = 0.0;
     for (std::size_t j = k; j < usable; ++j) m += t[j];
-    if (m < chi2_q99(static_cast<double>(usable - k))) {
-      e.err = lv[k].sem;
-      e.block_size = lv[k].block_size;
-      e.blocks = lv[k].blocks;
-      e.converged = usable - k >= 2; // a plateau needs at least one coarser level to agree
-      if (e.converged || k + 1 == usable) return e;
-    }
+    if (m >= chi2_q99(static_cast<double>(usable - k))) continue;
+    // The test has little power at the coarsest levels (few blocks), where correlations
+    // spanning whole strain units show up. Be conservative: report the largest estimate over
+    // the accepted level and every coarser usable one, so a still-rising curve is not cut short.
+    std::size_t best = k;
+    for (std::size_t j = k + 1; j < usable; ++j)
+      if (lv[j].sem > lv[best].sem) best = j;
+    e.err = lv[best].sem;
+    e.block_size = lv[best].block_size;
+    e.blocks = lv[best].blocks;
+    e.converged = usable - k >= 2; // a plateau needs at least one coarser level to agree
+    return e;
   }
   e.err = lv[usable - 1].sem;
   e.block_size = lv[usable - 1].block_size;

@@ -5,7 +5,9 @@
 // pairs; the naive standard error of the mean grows with the block size until blocks are longer
 // than the correlation time, then plateaus. The plateau level is chosen automatically with the
 // test of Jonsson (Phys. Rev. E 98, 043304, 2018): the smallest level k from which on the
-// lag-1 autocorrelations of all coarser levels are consistent with zero (chi-square at 99%).
+// lag-1 autocorrelations of all coarser levels are consistent with zero (chi-square at 99%);
+// the error reported is the largest estimate over that level and all coarser ones with at least
+// kMinBlocks blocks (the test has little power where blocks are few).
 // When no level passes (the run is shorter than a few correlation times) the result is flagged
 // not converged and the largest-block estimate with at least kMinBlocks blocks is reported.
 #include <functional>

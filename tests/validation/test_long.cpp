@@ -11,7 +11,7 @@ using namespace shearjam;
 
 TEST(ErrorBars, ConsistentWithIndependentSeeds) {
   const int seeds = 8;
-  std::vector<double> mp, ep, mz, ez;
+  std::vector<double> mp, ep, mz, ez, mp12, ep12;
   for (int seed = 1; seed <= seeds; ++seed) {
     Config c;
     c.system.N = 256;
@@ -25,6 +25,14 @@ TEST(ErrorBars, ConsistentWithIndependentSeeds) {
     const long total = steps_for(24.0, c.shear.rate, c.integrator.dt);
     s.advance_sampled(total, every, samples);
     const auto o = steady_state_observables(samples, 4.0, c.shear.rate);
+    const auto o12 = steady_state_observables(samples, 12.0, c.shear.rate);
+    std::printf("seed %d: p %.6g +- %.3g (blocks %d, conv %d) | discard 12: %.6g +- %.3g (blocks %d)\n",
+                seed, o["p"]["mean"].get<double>(), o["p"]["err"].get<double>(),
+                o["p"]["blocks"].get<int>(), o["p"]["converged"].get<bool>() ? 1 : 0,
+                o12["p"]["mean"].get<double>(), o12["p"]["err"].get<double>(),
+                o12["p"]["blocks"].get<int>());
+    mp12.push_back(o12["p"]["mean"]);
+    ep12.push_back(o12["p"]["err"]);
     mp.push_back(o["p"]["mean"]);
     ep.push_back(o["p"]["err"]);
     mz.push_back(o["Z"]["mean"]);
@@ -44,5 +52,5 @@ TEST(ErrorBars, ConsistentWithIndependentSeeds) {
   EXPECT_LT(cp, 20.28);
   EXPECT_GT(cz, 0.989);
   EXPECT_LT(cz, 20.28);
-  std::printf("chi2/7: p %.3f  Z %.3f\n", cp / 7, cz / 7);
+  std::printf("chi2/7: p %.3f  Z %.3f  p(discard 12) %.3f\n", cp / 7, cz / 7, chi2(mp12, ep12) / 7);
 }
