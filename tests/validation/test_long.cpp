@@ -2,6 +2,9 @@
 // the scatter of independent seeds. Eight independent runs of one state point; the reported
 // blocking errors must be consistent with the seed-to-seed spread of the means
 // (chi^2 of the means about their weighted average within the 0.5%-99.5% band for 7 dof).
+// Rods from a random start are still reorienting at strain 4: discarding only 4 biases the
+// means seed by seed (measured chi^2/dof 2.8 for p, against 1.7 with discard 12), so the
+// assertion uses discard 12, and discard 4 is printed for comparison.
 #include <gtest/gtest.h>
 
 #include "shearjam/simulation.hpp"
@@ -11,7 +14,7 @@ using namespace shearjam;
 
 TEST(ErrorBars, ConsistentWithIndependentSeeds) {
   const int seeds = 8;
-  std::vector<double> mp, ep, mz, ez, mp12, ep12;
+  std::vector<double> mp, ep, mz, ez, mp4, ep4;
   for (int seed = 1; seed <= seeds; ++seed) {
     Config c;
     c.system.N = 256;
@@ -31,12 +34,12 @@ TEST(ErrorBars, ConsistentWithIndependentSeeds) {
                 o["p"]["blocks"].get<int>(), o["p"]["converged"].get<bool>() ? 1 : 0,
                 o12["p"]["mean"].get<double>(), o12["p"]["err"].get<double>(),
                 o12["p"]["blocks"].get<int>());
-    mp12.push_back(o12["p"]["mean"]);
-    ep12.push_back(o12["p"]["err"]);
-    mp.push_back(o["p"]["mean"]);
-    ep.push_back(o["p"]["err"]);
-    mz.push_back(o["Z"]["mean"]);
-    ez.push_back(o["Z"]["err"]);
+    mp4.push_back(o["p"]["mean"]);
+    ep4.push_back(o["p"]["err"]);
+    mp.push_back(o12["p"]["mean"]);
+    ep.push_back(o12["p"]["err"]);
+    mz.push_back(o12["Z"]["mean"]);
+    ez.push_back(o12["Z"]["err"]);
   }
   auto chi2 = [](const std::vector<double>& m, const std::vector<double>& e) {
     double sw = 0, swm = 0;
@@ -52,5 +55,6 @@ TEST(ErrorBars, ConsistentWithIndependentSeeds) {
   EXPECT_LT(cp, 20.28);
   EXPECT_GT(cz, 0.989);
   EXPECT_LT(cz, 20.28);
-  std::printf("chi2/7: p %.3f  Z %.3f  p(discard 12) %.3f\n", cp / 7, cz / 7, chi2(mp12, ep12) / 7);
+  std::printf("chi2/7 (discard 12): p %.3f  Z %.3f;  p with discard 4: %.3f\n", cp / 7, cz / 7,
+              chi2(mp4, ep4) / 7);
 }
