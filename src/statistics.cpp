@@ -48,11 +48,7 @@ std::vector<LevelStats> level_stats(std::span<const double> x, std::vector<doubl
   return out;
 }
 
-} // namespace
-
-std::vector<BlockLevel> blocking_levels(std::span<const double> x) {
-  std::vector<double> work;
-  const auto st = level_stats(x, work);
+std::vector<BlockLevel> levels_from(const std::vector<LevelStats>& st) {
   std::vector<BlockLevel> out;
   std::size_t bs = 1;
   for (const auto& s : st) {
@@ -62,6 +58,13 @@ std::vector<BlockLevel> blocking_levels(std::span<const double> x) {
     bs *= 2;
   }
   return out;
+}
+
+} // namespace
+
+std::vector<BlockLevel> blocking_levels(std::span<const double> x) {
+  std::vector<double> work;
+  return levels_from(level_stats(x, work));
 }
 
 ErrorEstimate blocked_mean(std::span<const double> x) {
@@ -78,7 +81,7 @@ ErrorEstimate blocked_mean(std::span<const double> x) {
   }
   std::vector<double> work;
   const auto st = level_stats(x, work);
-  const auto lv = blocking_levels(x);
+  const auto lv = levels_from(st);
   // Jonsson's statistic M_k = sum_{j >= k} n_j (gamma_j / var_j)^2 ~ chi2(levels - k) when the
   // blocks from level k on are independent. Levels with fewer than kMinBlocks blocks are too
   // noisy to use either way.
@@ -90,6 +93,13 @@ ErrorEstimate blocked_mean(std::span<const double> x) {
     const double rho = st[j].var > 0.0 ? st[j].gamma / st[j].var : 0.0;
     t[j] = static_cast<double>(st[j].n) * rho * rho;
   }
+  auto report = [&](std::size_t level, bool converged) {
+    e.err = lv[level].sem;
+    e.block_size = lv[level].block_size;
+    e.blocks = lv[level].blocks;
+    e.converged = converged;
+    return e;
+  };
   for (std::size_t k = 0; k < usable; ++k) {
     double m = 0.0;
     for (std::size_t j = k; j < usable; ++j) m += t[j];
@@ -100,17 +110,9 @@ ErrorEstimate blocked_mean(std::span<const double> x) {
     std::size_t best = k;
     for (std::size_t j = k + 1; j < usable; ++j)
       if (lv[j].sem > lv[best].sem) best = j;
-    e.err = lv[best].sem;
-    e.block_size = lv[best].block_size;
-    e.blocks = lv[best].blocks;
-    e.converged = usable - k >= 2; // a plateau needs at least one coarser level to agree
-    return e;
+    return report(best, usable - k >= 2); // a plateau needs a coarser level to agree
   }
-  e.err = lv[usable - 1].sem;
-  e.block_size = lv[usable - 1].block_size;
-  e.blocks = lv[usable - 1].blocks;
-  e.converged = false;
-  return e;
+  return report(usable - 1, false);
 }
 
 ErrorEstimate jackknife(const std::vector<std::span<const double>>& series, std::size_t block_size,
