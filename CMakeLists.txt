@@ -33,6 +33,7 @@ find_package(nlohmann_json REQUIRED)
 find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
+find_package(ZLIB REQUIRED)
 
 configure_file(include/shearjam/version.hpp.in ${CMAKE_BINARY_DIR}/generated/shearjam/version.hpp @ONLY)
 
@@ -51,12 +52,16 @@ add_library(shearjam_core
   src/summary.cpp
   src/simulation.cpp
   src/progress.cpp
+  src/fault.cpp
+  src/gsd.cpp
+  src/checkpoint.cpp
+  src/run.cpp
 )
 add_library(shearjam::core ALIAS shearjam_core)
 target_include_directories(shearjam_core PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(shearjam_core
   PUBLIC nlohmann_json::nlohmann_json
-  PRIVATE shearjam_warnings tomlplusplus::tomlplusplus fmt::fmt hdf5::hdf5)
+  PRIVATE shearjam_warnings tomlplusplus::tomlplusplus fmt::fmt hdf5::hdf5 ZLIB::ZLIB)
 
 add_executable(shearjam apps/shearjam.cpp)
 target_link_libraries(shearjam PRIVATE shearjam::core shearjam_warnings CLI11::CLI11 fmt::fmt)

@@ -1,16 +1,34 @@
 // shearjam command-line interface.
-// Exit status: 0 success, 2 bad input (config, options), 3 numerical blow-up, 1 other failure.
+// Exit status: 0 success (or nothing left to do), 1 other failure (I/O), 2 bad input (config,
+// options, an unusable checkpoint or init file), 3 numerical blow-up, 4 stopped by SIGINT or
+// SIGTERM after writing a checkpoint (continue with --resume).
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <fmt/format.h>
 
+#include "shearjam/checkpoint.hpp"
 #include "shearjam/config.hpp"
+#include "shearjam/gsd.hpp"
 #include "shearjam/init.hpp"
 #include "shearjam/integrator.hpp"
-#include "shearjam/simulation.hpp"
+#include "shearjam/run.hpp"
 #include "shearjam/version.hpp"
 
 namespace {
+
+// Set by SIGINT/SIGTERM; the run polls it every step (the only process-wide state, as a
+// signal handler can do nothing else safely).
+volatile std::sig_atomic_t g_stop = 0;
+extern "C" void on_stop_signal(int) { g_stop = 1; }
+
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
 
 void print_table(const nlohmann::json& s) {
   const auto& o = s["observables"];
@@ -44,7 +62,10 @@ int main(int argc, char** argv) {
   run->add_option("CONFIG", config_path, "TOML configuration file")->required();
   run->add_option("--set", sets, "override a config key: section.key=value (repeatable)");
   run->add_option("--out", opt.out_dir, "output directory (overrides output.dir)");
-  run->add_flag("--force", opt.force, "overwrite an output directory that holds another run");
+  run->add_flag("--force", opt.force, "replace an output directory that holds another run");
+  run->add_flag("--resume", opt.resume,
+                "continue the run in the output directory from its checkpoint (starts it if "
+                "there is none yet)");
   run->add_flag("--quiet", opt.quiet, "no progress output");
   try {
     app.parse(argc, argv);
@@ -54,9 +75,21 @@ int main(int argc, char** argv) {
   }
   try {
     const auto cfg = shearjam::load_config(config_path, sets);
-    const auto summary = shearjam::run(cfg, opt);
-    print_table(summary);
+    install_stop_handlers();
+    opt.stop = &g_stop;
+    const auto result = shearjam::run(cfg, opt);
+    if (result.already_finished) {
+      fmt::print("shearjam: the run in {} is already finished at strain {}; nothing to do "
+                 "(raise shear.strain to extend it)\n",
+                 opt.out_dir.empty() ? cfg.output.dir : opt.out_dir,
+                 result.summary["strain"]["total"].get<double>());
+      return 0;
+    }
+    print_table(result.summary);
     return 0;
+  } catch (const shearjam::Interrupted& e) {
+    fmt::print(stderr, "\nshearjam: {}\n", e.what());
+    return 4;
   } catch (const shearjam::ConfigError& e) {
     fmt::print(stderr, "shearjam: {}\n", e.what());
     return 2;
@@ -64,6 +97,9 @@ int main(int argc, char** argv) {
     fmt::print(stderr, "\nshearjam: numerical blow-up: {}\n", e.what());
     return 3;
   } catch (const shearjam::PlacementError& e) {
+    fmt::print(stderr, "shearjam: {}\n", e.what());
+    return 2;
+  } catch (const shearjam::CheckpointError& e) {
     fmt::print(stderr, "shearjam: {}\n", e.what());
     return 2;
   } catch (const std::exception& e) {

@@ -71,6 +71,9 @@ const std::vector<Key>& schema() {
       {"integrator", "dt", Kind::Float, [](Config& c, const toml::node& n) { c.integrator.dt = get_float(n, "integrator.dt"); }},
       {"output", "dir", Kind::String, [](Config& c, const toml::node& n) { c.output.dir = get_string(n, "output.dir"); }},
       {"output", "sample_every", Kind::Float, [](Config& c, const toml::node& n) { c.output.sample_every = get_float(n, "output.sample_every"); }},
+      {"output", "checkpoint_every", Kind::Float, [](Config& c, const toml::node& n) { c.output.checkpoint_every = get_float(n, "output.checkpoint_every"); }},
+      {"output", "trajectory_every", Kind::Float, [](Config& c, const toml::node& n) { c.output.trajectory_every = get_float(n, "output.trajectory_every"); }},
+      {"init", "from", Kind::String, [](Config& c, const toml::node& n) { c.init.from = get_string(n, "init.from"); }},
   };
   return keys;
 }
@@ -136,7 +139,7 @@ Config parse_config(const std::string& text, const std::string& source,
     const toml::table* st = sv.as_table();
     if (known_keys(section).empty())
       throw ConfigError(fmt::format("config: unknown section [{}] (allowed: system, shear, "
-                                    "integrator, output)", section));
+                                    "integrator, output, init)", section));
     if (!st) throw ConfigError(fmt::format("config: {} must be a section [{}]", section, section));
     for (auto&& [kk, kv] : *st) {
       const std::string name(kk.str());
@@ -162,7 +165,9 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
 void validate(const Config& c) {
   const auto& s = c.system;
   auto num = [](double v) { return fmt_double(v); };
-  if (s.N < 1) fail("system.N", std::to_string(s.N), "is out of range (allowed: N >= 1)");
+  // Neighbour indices are 32-bit.
+  if (s.N < 1 || s.N > 2147483647)
+    fail("system.N", std::to_string(s.N), "is out of range (allowed: 1 <= N <= 2147483647)");
   if (s.radius_ratio != 1.0 && s.N % 2 != 0)
     fail("system.N", std::to_string(s.N),
          "must be even for a bidisperse system (half small, half big); use radius_ratio = 1 for "
@@ -191,18 +196,43 @@ void validate(const Config& c) {
     fail("output.sample_every", num(se),
          fmt::format("is shorter than one step (allowed: sample_every >= rate * dt = {})",
                      num(step_strain)));
+  if (!(c.output.checkpoint_every > 0.0))
+    fail("output.checkpoint_every", num(c.output.checkpoint_every),
+         "is out of range (allowed: checkpoint_every > 0 wall seconds)");
+  const double te = c.output.trajectory_every;
+  if (!(te == 0.0 || (te >= step_strain && te <= sh.strain)))
+    fail("output.trajectory_every", num(te),
+         fmt::format("is out of range (allowed: 0 for no trajectory, or rate * dt = {} <= "
+                     "trajectory_every <= strain = {})",
+                     num(step_strain), num(sh.strain)));
+}
+
+std::string first_difference(const Config& a, const Config& b) {
+  nlohmann::json ja = to_json(a), jb = to_json(b);
+  for (auto* j : {&ja, &jb}) {
+    (*j)["shear"].erase("strain");
+    (*j)["output"].erase("dir");
+    (*j)["output"].erase("checkpoint_every");
+  }
+  for (auto& [section, keys] : ja.items())
+    for (auto& [key, value] : keys.items())
+      if (!jb[section].contains(key) || jb[section][key] != value) return section + "." + key;
+  return {};
 }
 
 std::string to_toml(const Config& c) {
   return fmt::format("[system]\nN = {}\nalpha = {}\nphi = {}\nradius_ratio = {}\nseed = {}\n\n"
                      "[shear]\nrate = {}\nstrain = {}\ndiscard = {}\n\n"
                      "[integrator]\ndt = {}\n\n"
-                     "[output]\ndir = {}\nsample_every = {}\n",
+                     "[output]\ndir = {}\nsample_every = {}\ncheckpoint_every = {}\n"
+                     "trajectory_every = {}\n\n"
+                     "[init]\nfrom = {}\n",
                      c.system.N, fmt_double(c.system.alpha), fmt_double(c.system.phi),
                      fmt_double(c.system.radius_ratio), c.system.seed, fmt_double(c.shear.rate),
                      fmt_double(c.shear.strain), fmt_double(c.shear.discard),
                      fmt_double(c.integrator.dt), nlohmann::json(c.output.dir).dump(),
-                     fmt_double(c.output.sample_every));
+                     fmt_double(c.output.sample_every), fmt_double(c.output.checkpoint_every),
+                     fmt_double(c.output.trajectory_every), nlohmann::json(c.init.from).dump());
 }
 
 nlohmann::json to_json(const Config& c) {
@@ -215,7 +245,12 @@ nlohmann::json to_json(const Config& c) {
           {"shear",
            {{"rate", c.shear.rate}, {"strain", c.shear.strain}, {"discard", c.shear.discard}}},
           {"integrator", {{"dt", c.integrator.dt}}},
-          {"output", {{"dir", c.output.dir}, {"sample_every", c.output.sample_every}}}};
+          {"output",
+           {{"dir", c.output.dir},
+            {"sample_every", c.output.sample_every},
+            {"checkpoint_every", c.output.checkpoint_every},
+            {"trajectory_every", c.output.trajectory_every}}},
+          {"init", {{"from", c.init.from}}}};
 }
 
 } // namespace shearjam

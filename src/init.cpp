@@ -41,8 +41,8 @@ void place_random(Particles& p, const Box& box, std::uint64_t seed, double min_g
   auto intersects = [&](std::size_t i, std::size_t j) {
     double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
     box.minimum_image(dx, dy);
-    const double reach = p.a[i] + p.a[j] + min_gap * (p.R[i] + p.R[j]);
-    if (dx * dx + dy * dy >= reach * reach) return false;
+    const double pair_reach = p.a[i] + p.a[j] + min_gap * (p.R[i] + p.R[j]);
+    if (dx * dx + dy * dy >= pair_reach * pair_reach) return false;
     const Vec2 ui{std::cos(p.theta[i]), std::sin(p.theta[i])};
     const Vec2 uj{std::cos(p.theta[j]), std::sin(p.theta[j])};
     const SpineGeometry g = spine_distance({dx, dy}, ui, p.a[i], uj, p.a[j]);

@@ -35,13 +35,13 @@ void Heun::check_crossed(std::int64_t n) const {
 
 void Heun::first_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n,
                        Sample* sample) {
-  const double g = strain_at(n);
+  const double g = box_strain_at(n);
   box.gamma = lees_edwards_offset(g);
   nl.update(p, box, g);
   compute_forces(p, box, nl, f_, tot_, sample != nullptr);
   check_crossed(n);
   overdamped_velocities(p, f_, rate_, vx1_.data(), vy1_.data(), w1_.data());
-  if (sample) measure(p, box, tot_, w1_.data(), rate_, g, *sample);
+  if (sample) measure(p, box, tot_, w1_.data(), rate_, strain_at(n), *sample);
 }
 
 void Heun::sample_only(Particles& p, Box& box, NeighborList& nl, std::int64_t n,
@@ -61,7 +61,7 @@ void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample
     p.y[i] += dt_ * vy1_[i];
     p.theta[i] += dt_ * w1_[i];
   }
-  const double g1 = strain_at(n + 1);
+  const double g1 = box_strain_at(n + 1);
   box.gamma = lees_edwards_offset(g1);
   nl.update(p, box, g1);
   compute_forces(p, box, nl, f_, tot_, false);

@@ -5,8 +5,8 @@
 
 namespace shearjam {
 
-Progress::Progress(std::FILE* out, bool quiet)
-    : out_(out), quiet_(quiet), tty_(::isatty(::fileno(out)) != 0),
+Progress::Progress(std::FILE* out, bool quiet, double start_strain)
+    : out_(out), quiet_(quiet), tty_(::isatty(::fileno(out)) != 0), start_(start_strain),
       t0_(std::chrono::steady_clock::now()), last_(t0_) {}
 
 namespace {
@@ -25,7 +25,8 @@ void Progress::update(double strain, double total, long long steps, double press
   last_ = now;
   const double el = std::chrono::duration<double>(now - t0_).count();
   const double sps = el > 0 ? static_cast<double>(steps) / el : 0.0;
-  const double eta = strain > 0 ? el * (total - strain) / strain : -1.0;
+  const double done = strain - start_;
+  const double eta = done > 0 ? el * (total - strain) / done : -1.0;
   const auto line = fmt::format("strain {:.4f} / {:.4f} ({:5.1f}%)  {:.0f} steps/s  ETA {}  p = {:.4e}",
                                 strain, total, 100.0 * strain / total, sps, hms(eta), pressure);
   if (tty_) fmt::print(out_, "\r{}\x1b[K", line);

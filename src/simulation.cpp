@@ -1,23 +1,75 @@
 #include "shearjam/simulation.hpp"
 
-#include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <fmt/format.h>
 
-#include "shearjam/atomic_file.hpp"
+#include "shearjam/gsd.hpp"
 #include "shearjam/init.hpp"
-#include "shearjam/progress.hpp"
-#include "shearjam/summary.hpp"
-#include "shearjam/timeseries.hpp"
-
-namespace fs = std::filesystem;
 
 namespace shearjam {
 
 std::int64_t steps_for(double strain, double rate, double dt) {
   return std::max<std::int64_t>(1, std::llround(strain / (rate * dt)));
 }
+
+namespace {
+
+// Minimum imaging is exact only for separations below L/2.
+void check_box(const Config& c, const NeighborList& nl, const Particles& p, double L) {
+  const double range = nl.list_range(p);
+  if (!(range < 0.5 * L))
+    throw ConfigError(fmt::format(
+        "config: system.N = {} is too small for alpha = {} at phi = {}: the box side L = {:.3f} "
+        "must exceed twice the interaction range {:.3f} (allowed: larger N or smaller alpha)",
+        c.system.N, c.system.alpha, c.system.phi, L, range));
+}
+
+// Files from other writers carry single-precision boxes and shapes: agreement to 1e-6 relative.
+bool close_to(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(1.0, std::abs(b)); }
+
+// Starts from the last frame of a GSD file; everything that defines the system (N, types,
+// shapes, box) must agree with the configuration.
+void init_from_file(const Config& c, Particles& p, Box& box, Heun& heun) {
+  const std::string key = fmt::format("init.from = {}", nlohmann::json(c.init.from).dump());
+  GsdFrame f;
+  try {
+    f = read_gsd_frame(c.init.from);
+  } catch (const GsdError& e) {
+    throw ConfigError(fmt::format("config: {}: {}", key, e.what()));
+  }
+  if (f.x.size() != p.size())
+    throw ConfigError(fmt::format("config: {} holds {} particles but system.N = {} (allowed: a "
+                                  "file with N particles)",
+                                  key, f.x.size(), p.size()));
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const std::size_t t = f.type[i];
+    if (f.type[i] != p.type[i] || t >= f.type_R.size() || !close_to(f.type_R[t], p.R[i]) ||
+        !close_to(f.type_a[t], p.a[i]))
+      throw ConfigError(fmt::format(
+          "config: {}: particle {} has another size or shape than system.alpha = {}, "
+          "radius_ratio = {} give (allowed: a file written for the same alpha and radius_ratio)",
+          key, i, c.system.alpha, c.system.radius_ratio));
+  }
+  if (!close_to(f.L, box.L))
+    throw ConfigError(fmt::format("config: {}: its box side L = {} does not match system.phi = {} "
+                                  "(L = {}; allowed: the file's packing fraction)",
+                                  key, f.L, c.system.phi, box.L));
+  if (!(std::abs(f.gamma) <= 0.5))
+    throw ConfigError(fmt::format("config: {}: Lees-Edwards offset {} outside [-1/2, 1/2]", key, f.gamma));
+  box.gamma = f.gamma;
+  heun.set_box_strain_origin(f.gamma);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    double x = f.x[i], y = f.y[i];
+    if (!std::isfinite(x) || !std::isfinite(y) || !std::isfinite(f.theta[i]))
+      throw ConfigError(fmt::format("config: {}: particle {} has a non-finite coordinate", key, i));
+    box.wrap(x, y);
+    p.x[i] = x;
+    p.y[i] = y;
+    p.theta[i] = f.theta[i];
+  }
+}
+
+} // namespace
 
 System::System(const Config& c, double skin)
     : config(c),
@@ -26,14 +78,34 @@ System::System(const Config& c, double skin)
       nlist(skin), heun(c.integrator.dt, c.shear.rate, static_cast<std::size_t>(c.system.N)) {
   box.L = box_length_for(particles, c.system.phi);
   box.gamma = 0.0;
-  // Minimum imaging is exact only for separations below L/2.
-  const double range = nlist.list_range(particles);
-  if (!(range < 0.5 * box.L))
-    throw ConfigError(fmt::format(
-        "config: system.N = {} is too small for alpha = {} at phi = {}: the box side L = {:.3f} "
-        "must exceed twice the interaction range {:.3f} (allowed: larger N or smaller alpha)",
-        c.system.N, c.system.alpha, c.system.phi, box.L, range));
-  place_random(particles, box, static_cast<std::uint64_t>(c.system.seed), kPlacementGap);
+  check_box(c, nlist, particles, box.L);
+  if (c.init.from.empty())
+    place_random(particles, box, static_cast<std::uint64_t>(c.system.seed), kPlacementGap);
+  else
+    init_from_file(c, particles, box, heun);
+}
+
+System::System(const Config& c, const RunState& s, double skin)
+    : config(c), particles(s.particles), nlist(skin),
+      heun(c.integrator.dt, c.shear.rate, static_cast<std::size_t>(c.system.N)), step(s.step) {
+  if (particles.size() != static_cast<std::size_t>(c.system.N))
+    throw CheckpointError("checkpoint: particle count differs from system.N");
+  box.L = s.L;
+  box.gamma = s.gamma;
+  heun.set_box_strain_origin(s.box_strain_origin);
+  nlist.restore(s.nlist);
+}
+
+RunState System::state() const {
+  RunState s;
+  s.config_toml = to_toml(config);
+  s.step = step;
+  s.box_strain_origin = heun.box_strain_origin();
+  s.particles = particles;
+  s.L = box.L;
+  s.gamma = box.gamma;
+  s.nlist = nlist.state();
+  return s;
 }
 
 void System::advance_sampled(std::int64_t end, std::int64_t every, std::vector<Sample>& out,
@@ -51,55 +123,6 @@ void System::advance_sampled(std::int64_t end, std::int64_t every, std::vector<S
     out.emplace_back();
     heun.sample_only(particles, box, nlist, step, out.back());
   }
-}
-
-namespace {
-
-void prepare_out_dir(const fs::path& dir, bool force) {
-  if (fs::exists(dir)) {
-    if (!fs::is_directory(dir))
-      throw ConfigError(fmt::format("--out {}: exists and is not a directory", dir.string()));
-    const bool holds_run = fs::exists(dir / "config.toml") || fs::exists(dir / "summary.json");
-    if (holds_run && !force)
-      throw ConfigError(fmt::format("--out {}: directory already holds a run (use --force to "
-                                    "overwrite it)",
-                                    dir.string()));
-  }
-  fs::create_directories(dir);
-}
-
-} // namespace
-
-nlohmann::json run(const Config& c, const RunOptions& opt) {
-  const fs::path dir = opt.out_dir.empty() ? fs::path(c.output.dir) : fs::path(opt.out_dir);
-  System sys(c); // validates geometry before anything touches the disk
-  prepare_out_dir(dir, opt.force);
-  write_file_atomic((dir / "config.toml").string(), to_toml(c));
-
-  const double rate = c.shear.rate, dt = c.integrator.dt;
-  const std::int64_t total = steps_for(c.shear.strain, rate, dt);
-  const std::int64_t every = steps_for(c.output.sample_every, rate, dt);
-  const double total_strain = static_cast<double>(total) * rate * dt;
-  std::vector<Sample> samples;
-  samples.reserve(static_cast<std::size_t>(total / every + 1));
-  Progress progress(stderr, opt.quiet);
-  const auto t0 = std::chrono::steady_clock::now();
-  sys.advance_sampled(total, every, samples, [&](const System& s) {
-    const Sample* last = samples.empty() ? nullptr : &samples.back();
-    const double p = last ? 0.5 * (last->p_el[0] + last->p_el[3] + last->p_dis[0] + last->p_dis[3]) : 0.0;
-    progress.update(s.strain(), total_strain, s.step, p);
-  });
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  progress.finish(sys.strain(), total_strain, sys.step);
-
-  Performance perf{sys.step, wall, sys.nlist.builds(), 1};
-  const double sample_every = static_cast<double>(every) * rate * dt;
-  nlohmann::json summary = make_summary(c, samples, sample_every, perf);
-  write_timeseries((dir / "timeseries.h5").string(), samples, rate);
-  write_configuration((dir / "final.h5").string(), sys.particles, sys.box, sys.strain(),
-                      sys.step, c.system.alpha);
-  write_file_atomic((dir / "summary.json").string(), summary.dump(2) + "\n");
-  return summary;
 }
 
 } // namespace shearjam

@@ -26,18 +26,14 @@ void check(herr_t e) {
 
 void write_1d(hid_t file, const std::string& name, const double* data, hsize_t n) {
   H5Id space(H5Screate_simple(1, &n, nullptr), H5Sclose);
-  H5Id ds(H5Dcreate2(file, name.c_str(), H5T_IEEE_F64LE, space.id, H5P_DEFAULT, H5P_DEFAULT,
+  // No modification times in the object headers: the same samples give the same bytes, so a
+  // resumed run's file is identical to an uninterrupted one's.
+  H5Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
+  check(H5Pset_obj_track_times(dcpl.id, false));
+  H5Id ds(H5Dcreate2(file, name.c_str(), H5T_IEEE_F64LE, space.id, H5P_DEFAULT, dcpl.id,
                      H5P_DEFAULT),
           H5Dclose);
   if (n) check(H5Dwrite(ds.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data));
-}
-
-void write_1d_u8(hid_t file, const std::string& name, const unsigned char* data, hsize_t n) {
-  H5Id space(H5Screate_simple(1, &n, nullptr), H5Sclose);
-  H5Id ds(H5Dcreate2(file, name.c_str(), H5T_STD_U8LE, space.id, H5P_DEFAULT, H5P_DEFAULT,
-                     H5P_DEFAULT),
-          H5Dclose);
-  if (n) check(H5Dwrite(ds.id, H5T_NATIVE_UCHAR, H5S_ALL, H5S_ALL, H5P_DEFAULT, data));
 }
 
 void write_attr(hid_t obj, const char* name, double v) {
@@ -78,29 +74,12 @@ void write_timeseries(const std::string& path, const std::vector<Sample>& sample
     for (std::size_t k = 0; k < names.size(); ++k) cols[k][i] = row[k];
   }
   replace_file_atomic(path, [&](const std::string& tmp) {
-    H5Id file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
+    H5Id fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
+    check(H5Pset_obj_track_times(fcpl.id, false));
+    H5Id file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, fcpl.id, H5P_DEFAULT), H5Fclose);
     for (std::size_t k = 0; k < names.size(); ++k)
       write_1d(file.id, names[k], cols[k].data(), samples.size());
     write_attr(file.id, "rate", rate);
-  });
-}
-
-void write_configuration(const std::string& path, const Particles& p, const Box& box,
-                         double strain, long long step, double alpha) {
-  replace_file_atomic(path, [&](const std::string& tmp) {
-    H5Id file(H5Fcreate(tmp.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT), H5Fclose);
-    const hsize_t n = p.size();
-    write_1d(file.id, "x", p.x.data(), n);
-    write_1d(file.id, "y", p.y.data(), n);
-    write_1d(file.id, "theta", p.theta.data(), n);
-    write_1d(file.id, "R", p.R.data(), n);
-    write_1d(file.id, "a", p.a.data(), n);
-    write_1d_u8(file.id, "type", p.type.data(), n);
-    write_attr(file.id, "L", box.L);
-    write_attr(file.id, "gamma", box.gamma);
-    write_attr(file.id, "strain", strain);
-    write_attr(file.id, "step", static_cast<double>(step));
-    write_attr(file.id, "alpha", alpha);
   });
 }
 

@@ -11,8 +11,12 @@ add_executable(shearjam_unit_tests
   unit/test_neighbor.cpp
   unit/test_statistics.cpp
   unit/test_config.cpp
+  unit/test_checkpoint.cpp
+  unit/test_gsd.cpp
 )
 target_include_directories(shearjam_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(shearjam_unit_tests PRIVATE
+  SHEARJAM_BAD_INPUTS="${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.tsv")
 target_link_libraries(shearjam_unit_tests PRIVATE shearjam::core shearjam_warnings GTest::gtest_main)
 gtest_discover_tests(shearjam_unit_tests DISCOVERY_TIMEOUT 60)
 
@@ -36,3 +40,17 @@ add_test(NAME cli.run_and_read_back
   COMMAND ${CMAKE_COMMAND} -E env SHEARJAM=$<TARGET_FILE:shearjam>
           bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_cli.sh ${CMAKE_CURRENT_BINARY_DIR}/cli-work)
 set_tests_properties(cli.run_and_read_back PROPERTIES LABELS cli)
+
+# Strict input: every row of bad_inputs.tsv through the CLI (exit 2, nothing written).
+add_test(NAME cli.bad_input
+  COMMAND ${CMAKE_COMMAND} -E env SHEARJAM=$<TARGET_FILE:shearjam>
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_bad_input.sh ${CMAKE_CURRENT_BINARY_DIR}/cli-bad
+          ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.tsv)
+set_tests_properties(cli.bad_input PROPERTIES LABELS cli)
+
+# Interrupt (SIGTERM, SIGINT, kill -9, kills inside checkpoint and trajectory writes) and
+# resume: bit-for-bit identical to an uninterrupted run; GSD read-back with python3-gsd.
+add_test(NAME cli.resume
+  COMMAND ${CMAKE_COMMAND} -E env SHEARJAM=$<TARGET_FILE:shearjam>
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_resume.sh ${CMAKE_CURRENT_BINARY_DIR}/cli-resume)
+set_tests_properties(cli.resume PROPERTIES LABELS cli RUN_SERIAL TRUE)

@@ -34,8 +34,14 @@ struct IntegratorConfig {
 };
 
 struct OutputConfig {
-  std::string dir = "run";    // output directory (--out overrides)
-  double sample_every = 0.01; // strain between samples, (0, strain]
+  std::string dir = "run";        // output directory (--out overrides)
+  double sample_every = 0.01;     // strain between samples, [rate dt, strain]
+  double checkpoint_every = 600.0; // wall seconds between checkpoints, > 0
+  double trajectory_every = 0.0;   // strain between GSD trajectory frames; 0 = no trajectory
+};
+
+struct InitConfig {
+  std::string from; // GSD file to start from (its last frame); empty = random placement
 };
 
 struct Config {
@@ -43,6 +49,7 @@ struct Config {
   ShearConfig shear;
   IntegratorConfig integrator;
   OutputConfig output;
+  InitConfig init;
 };
 
 // Parses TOML text (source names the file in messages), applies "section.key=value"
@@ -53,6 +60,11 @@ Config load_config(const std::string& path, const std::vector<std::string>& over
 
 // Range and consistency checks (also run by parse_config). Throws ConfigError.
 void validate(const Config& c);
+
+// Names the first key (section.key) whose value differs between a and b, ignoring the keys
+// that do not change what a run computes (shear.strain, output.dir, output.checkpoint_every);
+// empty when the two describe the same run.
+std::string first_difference(const Config& a, const Config& b);
 
 // The fully resolved configuration as TOML text and as JSON (same sections and keys).
 std::string to_toml(const Config& c);

@@ -15,10 +15,10 @@
 
 namespace shearjam {
 
-// Thrown when the state becomes unphysical (NaN/inf, or two spines crossing).
-class BlowUp : public std::runtime_error {
+// A run that stopped before its end, at a known step and strain.
+class RunStopped : public std::runtime_error {
 public:
-  BlowUp(const std::string& what, std::int64_t step, double strain)
+  RunStopped(const std::string& what, std::int64_t step, double strain)
       : std::runtime_error(what), step_(step), strain_(strain) {}
   std::int64_t step() const { return step_; }
   double strain() const { return strain_; }
@@ -26,6 +26,11 @@ public:
 private:
   std::int64_t step_;
   double strain_;
+};
+
+// Thrown when the state becomes unphysical (NaN/inf, or two spines crossing).
+class BlowUp : public RunStopped {
+  using RunStopped::RunStopped;
 };
 
 // Velocities of Eq. 18-19 from the elastic forces: v = rate y x + F/A_i,
@@ -44,7 +49,14 @@ public:
   // Evaluates observables of the current configuration (step n) without advancing.
   void sample_only(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample& sample);
 
+  // Strain of this run after n steps (what the time series reports).
   double strain_at(std::int64_t n) const { return static_cast<double>(n) * rate_ * dt_; }
+  // Total Lees-Edwards strain of the box after n steps: the run's strain plus the offset of a
+  // configuration the run started from (0 for a random start). Sets box.gamma and the
+  // neighbour-list bookkeeping.
+  double box_strain_at(std::int64_t n) const { return gamma0_ + strain_at(n); }
+  void set_box_strain_origin(double gamma0) { gamma0_ = gamma0; }
+  double box_strain_origin() const { return gamma0_; }
   double dt() const { return dt_; }
   double rate() const { return rate_; }
   const ForceField& forces() const { return f_; }
@@ -55,6 +67,7 @@ private:
   void check_crossed(std::int64_t n) const;
 
   double dt_, rate_;
+  double gamma0_ = 0.0;
   ForceField f_;
   ForceTotals tot_;
   std::vector<double> x0_, y0_, th0_, vx1_, vy1_, w1_, vx2_, vy2_, w2_;

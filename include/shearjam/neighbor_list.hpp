@@ -8,6 +8,7 @@
 // where the affine shear would have carried it, and affine shear shrinks a distance D by at
 // most |dgamma| D. So no pair outside the list can come into contact before a rebuild.
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "shearjam/box.hpp"
@@ -48,6 +49,28 @@ public:
   // Largest centre-centre distance at which two particles can be listed.
   double list_range(const Particles& p) const;
   void invalidate() { built_ = false; }
+
+  // Everything that decides future rebuilds and the pair order, for exact checkpoints.
+  struct State {
+    bool built = false;
+    std::uint64_t builds = 0;
+    double gamma_ref = 0.0, dmax = 0.0;
+    std::vector<double> xr, yr, thr;
+    std::vector<std::int32_t> start, nbr;
+  };
+  State state() const { return {built_, builds_, gamma_ref_, dmax_, xr_, yr_, thr_, start_, nbr_}; }
+  // Restores a saved state; the particle count must match the arrays.
+  void restore(State s) {
+    built_ = s.built;
+    builds_ = s.builds;
+    gamma_ref_ = s.gamma_ref;
+    dmax_ = s.dmax;
+    xr_ = std::move(s.xr);
+    yr_ = std::move(s.yr);
+    thr_ = std::move(s.thr);
+    start_ = std::move(s.start);
+    nbr_ = std::move(s.nbr);
+  }
 
 private:
   double skin_;

@@ -7,15 +7,18 @@ namespace shearjam {
 
 class Progress {
 public:
-  // out: the stream to report on (stderr by default); quiet suppresses everything.
-  explicit Progress(std::FILE* out = stderr, bool quiet = false);
-  // Called often; prints at most every 0.5 s (terminal) or 30 s (log).
+  // out: the stream to report on (stderr by default); quiet suppresses everything;
+  // start_strain: where this process took the run up (rates and ETA count from there).
+  explicit Progress(std::FILE* out = stderr, bool quiet = false, double start_strain = 0.0);
+  // Called often; prints at most every 0.5 s (terminal) or 30 s (log). steps_done counts the
+  // steps of this process.
   void update(double strain, double total, long long steps_done, double pressure);
   void finish(double strain, double total, long long steps_done);
 
 private:
   std::FILE* out_;
   bool quiet_, tty_;
+  double start_;
   std::chrono::steady_clock::time_point t0_, last_;
 };
 

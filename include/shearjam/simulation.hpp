@@ -1,13 +1,12 @@
 #pragma once
-// A sheared system built from a Config, and the run driver behind `shearjam run`.
+// A sheared system built from a Config: particles, box, neighbour list, integrator.
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
 
-#include <nlohmann/json.hpp>
-
 #include "shearjam/box.hpp"
+#include "shearjam/checkpoint.hpp"
 #include "shearjam/config.hpp"
 #include "shearjam/integrator.hpp"
 #include "shearjam/neighbor_list.hpp"
@@ -28,9 +27,16 @@ struct System {
   Heun heun;
   std::int64_t step = 0;
 
-  // Builds the system and places particles randomly (seeded). Throws ConfigError when the box
-  // is too small for the particles, PlacementError when placement fails.
+  // Builds the system and its starting configuration: random placement (seeded), or with
+  // init.from the last frame of that GSD file (its Lees-Edwards offset included). Throws
+  // ConfigError when the box is too small or the file does not fit the configuration,
+  // PlacementError when placement fails.
   explicit System(const Config& c, double skin = kDefaultSkin);
+  // Restores the state saved in a checkpoint, which must belong to this configuration.
+  System(const Config& c, const RunState& saved, double skin = kDefaultSkin);
+
+  // The dynamical part of a checkpoint (samples, trajectory and wall time are the caller's).
+  RunState state() const;
 
   double strain() const { return heun.strain_at(step); }
   void advance(Sample* sample) { heun.step(particles, box, nlist, step++, sample); }
@@ -44,16 +50,5 @@ struct System {
 
 // Steps for a strain interval: round(strain / (rate dt)), at least 1.
 std::int64_t steps_for(double strain, double rate, double dt);
-
-struct RunOptions {
-  std::string out_dir; // empty: config.output.dir
-  bool force = false;  // overwrite a directory that holds another run
-  bool quiet = false;  // no progress output
-};
-
-// Runs the configured shear to completion and writes config.toml, summary.json,
-// timeseries.h5 and final.h5 into the output directory. Returns the summary.
-// Throws ConfigError (bad input, nothing written), BlowUp, or std::runtime_error.
-nlohmann::json run(const Config& c, const RunOptions& opt);
 
 } // namespace shearjam

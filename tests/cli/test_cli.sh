@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # End-to-end test of `shearjam run`: outputs exist and are complete, timeseries.h5 reads back
-# with Debian's h5py and agrees with summary.json, bad input exits 2 and writes nothing, an
+# with Debian's h5py (final.gsd with python3-gsd) and agrees with summary.json, bad input exits 2 and writes nothing, an
 # existing run is not overwritten without --force.
 set -euo pipefail
 work="$1"
@@ -26,7 +26,7 @@ TOML
 "$SHEARJAM" --version | grep -q '^shearjam ' || fail "--version"
 "$SHEARJAM" --help | grep -q 'run' || fail "--help"
 "$SHEARJAM" run small.toml --out r1 --quiet > table.txt || fail "run exited $?"
-for f in config.toml summary.json timeseries.h5 final.h5; do [ -s "r1/$f" ] || fail "missing r1/$f"; done
+for f in config.toml summary.json timeseries.h5 final.gsd checkpoint.bin; do [ -s "r1/$f" ] || fail "missing r1/$f"; done
 grep -q '^p ' table.txt || fail "summary table not printed"
 ls r1 | grep -q '\.tmp\.' && fail "temporary file left behind"
 
@@ -50,9 +50,12 @@ assert abs(pm - s["observables"]["p"]["mean"]) < 1e-12 * abs(pm), (pm, s["observ
 assert np.allclose(h["p"][:], 0.5 * (h["p_xx"][:] + h["p_yy"][:]))
 assert np.allclose(h["p_xx"][:], h["p_el_xx"][:] + h["p_dis_xx"][:])
 assert abs(h["Z"][m].mean() - s["observables"]["Z"]["mean"]) < 1e-12
-f = h5py.File("r1/final.h5", "r")
-assert f["x"].shape == (64,) and f.attrs["L"] > 0 and abs(f.attrs["strain"] - 0.5) < 1e-12
-assert (f["x"][:] >= 0).all() and (f["x"][:] < f.attrs["L"]).all()
+import gsd.hoomd
+f = gsd.hoomd.open("r1/final.gsd", "rb")[0]
+L = f.log["shearjam/L"][0]
+assert f.particles.N == 64 and L > 0 and abs(f.log["shearjam/strain"][0] - 0.5) < 1e-12
+x = f.log["particles/shearjam/x"]
+assert x.shape == (64,) and (x >= 0).all() and (x < L).all()
 PY
 
 # --set overrides reach the run and the resolved config

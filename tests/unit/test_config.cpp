@@ -1,6 +1,9 @@
 // Strict input: a table of bad configs and --set values, each with the message it must give.
 #include <gtest/gtest.h>
 
+#include <fstream>
+#include <sstream>
+
 #include "shearjam/config.hpp"
 
 using namespace shearjam;
@@ -49,37 +52,34 @@ TEST(Config, OverridesGoThroughTheSameChecks) {
   EXPECT_EQ(c.system.N, 64);
 }
 
+// The table lives in tests/bad_inputs.tsv; the CLI test runs the same rows through
+// `shearjam run` and checks exit status 2 and that nothing was written.
 TEST(Config, BadInputTable) {
-  const std::vector<Bad> table = {
-      {"[system]\nphi = 1.5\n", {}, "system.phi = 1.5 is out of range (allowed: 0 < phi < 1)"},
-      {"[system]\nphi = 0.0\n", {}, "system.phi = 0.0 is out of range"},
-      {"[system]\nphi = nan\n", {}, "system.phi = nan is not finite"},
-      {"[system]\nalpha = inf\n", {}, "system.alpha = inf is not finite"},
-      {"[system]\nalpha = -0.5\n", {}, "system.alpha = -0.5 is out of range (allowed: alpha >= 0)"},
-      {"[system]\nN = 0\n", {}, "system.N = 0 is out of range (allowed: N >= 1)"},
-      {"[system]\nN = 101\n", {}, "system.N = 101 must be even"},
-      {"[system]\nN = 10.5\n", {}, "system.N = 10.5 has the wrong type (expected an integer)"},
-      {"[system]\nN = \"many\"\n", {}, "system.N = \"many\" has the wrong type"},
-      {"[system]\nradius_ratio = 0.9\n", {}, "system.radius_ratio = 0.9 is out of range"},
-      {"[system]\nseed = -1\n", {}, "system.seed = -1 is out of range"},
-      {"[system]\ncolor = 3\n", {}, "unknown key system.color"},
-      {"[sytem]\nN = 3\n", {}, "unknown section [sytem]"},
-      {"[shear]\nrate = 0\n", {}, "shear.rate = 0.0 is out of range (allowed: rate > 0)"},
-      {"[shear]\nrate = -1e-4\n", {}, "shear.rate = -0.0001 is out of range"},
-      {"[shear]\nstrain = 1.0\ndiscard = 1.0\n", {}, "shear.discard = 1.0 is out of range (allowed: 0 <= discard < strain = 1.0)"},
-      {"[shear]\ndiscard = -1\n", {}, "shear.discard = -1.0 is out of range"},
-      {"[integrator]\ndt = 0\n", {}, "integrator.dt = 0.0 is out of range (allowed: dt > 0)"},
-      {"[output]\nsample_every = 0\n", {}, "output.sample_every = 0.0 is out of range"},
-      {"[output]\nsample_every = 20.0\n", {}, "output.sample_every = 20.0 is out of range (allowed: 0 < sample_every <= strain = 10.0)"},
-      {"[output]\ndir = 3\n", {}, "output.dir = 3 has the wrong type (expected a string)"},
-      {"[system\nN=3", {}, "TOML syntax error at line 1"},
-      {"system = 3\n", {}, "system must be a section [system]"},
-      {"", {"system.phi=2"}, "system.phi = 2.0 is out of range"},
-      {"", {"system.phi=abc"}, "system.phi = abc is not a valid value"},
-      {"", {"system.phii=0.5"}, "unknown key system.phii"},
-      {"", {"phi=0.5"}, "expected section.key=value"},
-      {"", {"shear.rate=nan"}, "shear.rate = nan is not finite"},
+  std::ifstream in(SHEARJAM_BAD_INPUTS);
+  ASSERT_TRUE(in) << SHEARJAM_BAD_INPUTS;
+  auto unescape = [](const std::string& t) {
+    std::string out;
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      if (t[i] == '\\' && i + 1 < t.size() && t[i + 1] == 'n') {
+        out += '\n';
+        ++i;
+      } else {
+        out += t[i];
+      }
+    }
+    return out;
   };
+  std::vector<Bad> table;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    const auto t1 = line.find('\t'), t2 = line.find('\t', t1 + 1);
+    ASSERT_NE(t2, std::string::npos) << line;
+    Bad b{unescape(line.substr(0, t1)), {}, line.substr(t2 + 1)};
+    std::stringstream sets(line.substr(t1 + 1, t2 - t1 - 1));
+    for (std::string v; std::getline(sets, v, ';');) b.sets.push_back(v);
+    table.push_back(b);
+  }
+  ASSERT_GE(table.size(), 30u);
   for (const auto& b : table) {
     try {
       parse_config(b.toml, "test.toml", b.sets);
@@ -90,4 +90,21 @@ TEST(Config, BadInputTable) {
       EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "one line";
     }
   }
+}
+
+TEST(Config, ResumeComparesEverythingButStrainAndWhere) {
+  Config a;
+  Config b = a;
+  b.shear.strain = 50.0;
+  b.output.dir = "elsewhere";
+  b.output.checkpoint_every = 60.0;
+  EXPECT_EQ(first_difference(a, b), "");
+  b.shear.rate = 2e-5;
+  EXPECT_EQ(first_difference(a, b), "shear.rate");
+  b = a;
+  b.output.trajectory_every = 0.5;
+  EXPECT_EQ(first_difference(a, b), "output.trajectory_every");
+  b = a;
+  b.init.from = "x.gsd";
+  EXPECT_EQ(first_difference(a, b), "init.from");
 }

@@ -1,0 +1,46 @@
+#pragma once
+// Checkpoints: the complete state of a run at a step boundary, enough to continue it bit for
+// bit (particles, box, neighbour-list reference state and pair order, samples so far, where
+// the trajectory file stands). File layout, all little-endian:
+//   "SHJMCKPT" | u32 format version | u32 CRC-32 of the payload | u64 payload bytes | payload
+// Written atomically (temporary file, fsync, rename, directory fsync); the checkpoint it
+// replaces is kept as <path>.prev. A file that is truncated, corrupt, foreign or of another
+// format version is refused with a CheckpointError and never loaded.
+#include <cstdint>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "shearjam/gsd.hpp"
+#include "shearjam/neighbor_list.hpp"
+#include "shearjam/observables.hpp"
+#include "shearjam/particles.hpp"
+
+namespace shearjam {
+
+class CheckpointError : public std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+inline constexpr std::uint32_t kCheckpointVersion = 1;
+
+struct RunState {
+  std::string config_toml;  // resolved configuration of the run (to_toml)
+  std::int64_t step = 0;    // Heun steps done
+  double box_strain_origin = 0.0; // Lees-Edwards strain of the starting configuration
+  Particles particles;
+  double L = 0.0, gamma = 0.0; // box
+  NeighborList::State nlist;
+  std::vector<Sample> samples;   // every sample so far, in order
+  GsdFileState trajectory;       // trajectory.gsd as of this step (frames = 0: none)
+  double wall_seconds = 0.0;     // wall time spent on the run so far
+};
+
+// Writes the checkpoint atomically; the previous file at path, if any, becomes path + ".prev".
+// Throws std::runtime_error on I/O failure (the previous checkpoint is untouched).
+void save_checkpoint(const std::string& path, const RunState& s);
+
+// Reads and verifies a checkpoint. Throws CheckpointError saying what is wrong.
+RunState load_checkpoint(const std::string& path);
+
+} // namespace shearjam

@@ -1,0 +1,210 @@
+#include "shearjam/run.hpp"
+
+#include <chrono>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <optional>
+
+#include "shearjam/atomic_file.hpp"
+#include "shearjam/checkpoint.hpp"
+#include "shearjam/gsd.hpp"
+#include "shearjam/progress.hpp"
+#include "shearjam/simulation.hpp"
+#include "shearjam/summary.hpp"
+#include "shearjam/timeseries.hpp"
+
+namespace fs = std::filesystem;
+
+namespace shearjam {
+namespace {
+
+// Every file a run writes; --force removes exactly these.
+const char* const kRunFiles[] = {"config.toml",    "checkpoint.bin", "checkpoint.bin.prev",
+                                 "timeseries.h5",  "trajectory.gsd", "final.gsd",
+                                 "summary.json"};
+
+bool holds_run(const fs::path& dir) {
+  for (const char* f : kRunFiles)
+    if (fs::exists(dir / f)) return true;
+  return false;
+}
+
+void check_out_dir(const fs::path& dir) {
+  if (fs::exists(dir) && !fs::is_directory(dir))
+    throw ConfigError(fmt::format("--out {}: exists and is not a directory", dir.string()));
+}
+
+// The summary.json of a finished run at `steps`, if there is one.
+bool finished_at(const fs::path& dir, std::int64_t steps) {
+  std::ifstream in(dir / "summary.json");
+  if (!in) return false;
+  try {
+    const auto j = nlohmann::json::parse(in);
+    return j.at("performance").at("steps").get<std::int64_t>() == steps;
+  } catch (const nlohmann::json::exception&) {
+    return false;
+  }
+}
+
+double mean_pressure(const Sample& s) {
+  return 0.5 * (s.p_el[0] + s.p_el[3] + s.p_dis[0] + s.p_dis[3]);
+}
+
+} // namespace
+
+RunResult run(const Config& c, const RunOptions& opt) {
+  const fs::path dir = opt.out_dir.empty() ? fs::path(c.output.dir) : fs::path(opt.out_dir);
+  const fs::path ckpt = dir / "checkpoint.bin", traj_path = dir / "trajectory.gsd";
+  check_out_dir(dir);
+  const double rate = c.shear.rate, dt = c.integrator.dt;
+  const std::int64_t total = steps_for(c.shear.strain, rate, dt);
+  const std::int64_t every = steps_for(c.output.sample_every, rate, dt);
+  const std::int64_t traj_every =
+      c.output.trajectory_every > 0 ? steps_for(c.output.trajectory_every, rate, dt) : 0;
+
+  // Everything is validated before anything on disk changes.
+  std::optional<System> sys;
+  std::vector<Sample> samples;
+  GsdWriter traj;
+  double wall_before = 0.0;
+  const bool resuming = opt.resume && fs::exists(ckpt);
+  if (resuming) {
+    RunState st = load_checkpoint(ckpt.string());
+    Config old;
+    try {
+      old = parse_config(st.config_toml, ckpt.string());
+    } catch (const ConfigError&) {
+      throw CheckpointError(fmt::format("checkpoint {}: holds an unreadable configuration (refused)", ckpt.string()));
+    }
+    const std::string key = first_difference(c, old);
+    if (!key.empty()) {
+      const auto a = to_json(c), b = to_json(old);
+      const auto dot = key.find('.');
+      const auto sec = key.substr(0, dot), name = key.substr(dot + 1);
+      throw ConfigError(fmt::format("--resume: {} = {} differs from the checkpointed run's {} "
+                                    "(only shear.strain may change; use another --out for a new run)",
+                                    key, a[sec][name].dump(), b[sec][name].dump()));
+    }
+    if (st.step > total)
+      throw ConfigError(fmt::format("--resume: shear.strain = {} is below the strain {} the run "
+                                    "has reached (allowed: shear.strain >= {})",
+                                    c.shear.strain, static_cast<double>(st.step) * rate * dt,
+                                    static_cast<double>(st.step) * rate * dt));
+    if (st.step == total && finished_at(dir, total)) {
+      RunResult r;
+      std::ifstream in(dir / "summary.json");
+      r.summary = nlohmann::json::parse(in);
+      r.already_finished = true;
+      return r;
+    }
+    sys.emplace(c, st);
+    samples = std::move(st.samples);
+    wall_before = st.wall_seconds;
+    if (traj_every > 0) {
+      if (st.trajectory.file_size > 0) {
+        try {
+          traj = GsdWriter::resume(traj_path.string(), st.trajectory);
+        } catch (const GsdError& e) {
+          throw CheckpointError(fmt::format("--resume: {}", e.what()));
+        }
+      } else {
+        traj = GsdWriter::create(traj_path.string());
+      }
+    }
+    write_file_atomic((dir / "config.toml").string(), to_toml(c));
+  } else {
+    if (opt.resume && fs::exists(dir / "config.toml")) {
+      // No checkpoint yet: start over, but only if the directory holds this same run.
+      try {
+        const Config old = load_config((dir / "config.toml").string());
+        const std::string key = first_difference(c, old);
+        if (!key.empty())
+          throw ConfigError(fmt::format("--resume: --out {} holds another run ({} differs)",
+                                        dir.string(), key));
+      } catch (const ConfigError& e) {
+        if (std::string(e.what()).starts_with("--resume")) throw;
+        throw ConfigError(fmt::format("--resume: --out {} holds a config.toml that is not a "
+                                      "readable run configuration", dir.string()));
+      }
+    } else if (holds_run(dir) && !opt.force) {
+      throw ConfigError(fmt::format("--out {}: directory already holds a run (use --resume to "
+                                    "continue it or --force to replace it)",
+                                    dir.string()));
+    }
+    sys.emplace(c); // placement or init.from: may fail with ConfigError/PlacementError
+    fs::create_directories(dir);
+    for (const char* f : kRunFiles) fs::remove(dir / f);
+    write_file_atomic((dir / "config.toml").string(), to_toml(c));
+    if (traj_every > 0) traj = GsdWriter::create(traj_path.string());
+  }
+  System& s = *sys;
+  samples.reserve(static_cast<std::size_t>(total / every + 1));
+
+  const auto t0 = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
+  auto last_ckpt = t0;
+  auto checkpoint = [&] {
+    RunState st = s.state();
+    st.samples = samples;
+    st.trajectory = traj.is_open() ? traj.state() : GsdFileState{};
+    st.wall_seconds = wall_before + elapsed();
+    save_checkpoint(ckpt.string(), st);
+    write_timeseries((dir / "timeseries.h5").string(), samples, rate);
+    last_ckpt = std::chrono::steady_clock::now();
+  };
+  if (!resuming) checkpoint(); // from here on --resume always has a starting point
+
+  const double total_strain = static_cast<double>(total) * rate * dt;
+  const std::int64_t step0 = s.step;
+  Progress progress(stderr, opt.quiet, s.strain());
+  auto frame_due = [&] {
+    return traj_every > 0 && s.step == static_cast<std::int64_t>(traj.state().frames) * traj_every;
+  };
+  auto sample_due = [&] {
+    return s.step > 0 && s.step == static_cast<std::int64_t>(samples.size() + 1) * every;
+  };
+  while (s.step < total) {
+    if (opt.stop && *opt.stop) {
+      checkpoint();
+      throw Interrupted(fmt::format("stopped by a signal at step {}, strain {:.6f}; checkpoint "
+                                    "written, continue with --resume",
+                                    s.step, s.strain()),
+                        s.step, s.strain());
+    }
+    if (frame_due()) traj.append(make_frame(s.particles, s.box, static_cast<std::uint64_t>(s.step), s.strain()));
+    if (sample_due()) {
+      samples.emplace_back();
+      s.advance(&samples.back());
+    } else {
+      s.advance(nullptr);
+    }
+    if ((s.step & 255) == 0) {
+      progress.update(s.strain(), total_strain, s.step - step0,
+                      samples.empty() ? 0.0 : mean_pressure(samples.back()));
+      const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_ckpt).count();
+      if (since >= c.output.checkpoint_every) checkpoint();
+    }
+  }
+  // The final configuration is a sample point and a trajectory frame too when due.
+  if (sample_due()) {
+    samples.emplace_back();
+    s.heun.sample_only(s.particles, s.box, s.nlist, s.step, samples.back());
+  }
+  if (frame_due()) traj.append(make_frame(s.particles, s.box, static_cast<std::uint64_t>(s.step), s.strain()));
+  progress.finish(s.strain(), total_strain, s.step - step0);
+  checkpoint();
+  traj.close();
+
+  const double wall = wall_before + elapsed();
+  Performance perf{s.step, wall, s.nlist.builds(), 1};
+  const double sample_every = static_cast<double>(every) * rate * dt;
+  RunResult r;
+  r.summary = make_summary(c, samples, sample_every, perf);
+  write_gsd_snapshot((dir / "final.gsd").string(),
+                     make_frame(s.particles, s.box, static_cast<std::uint64_t>(s.step), s.strain()));
+  write_file_atomic((dir / "summary.json").string(), r.summary.dump(2) + "\n");
+  return r;
+}
+
+} // namespace shearjam

@@ -1,0 +1,154 @@
+// Checkpoints: exact round trip, exact continuation of the dynamics, and refusal of every kind
+// of damaged or foreign file.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "sheared_state.hpp"
+#include "tmp_dir.hpp"
+#include "shearjam/checkpoint.hpp"
+#include "shearjam/simulation.hpp"
+
+using namespace shearjam;
+
+using testing_support::slurp;
+using testing_support::spit;
+using testing_support::TmpDir;
+
+namespace {
+
+// A state from a real sheared rod system, with samples and a trajectory position.
+RunState some_state() {
+  System s = testing_support::sheared(64, 2.0, 0.8, 1e-3, 300, 0.3);
+  RunState st = s.state();
+  for (int k = 0; k < 5; ++k) {
+    st.samples.emplace_back();
+    s.advance(&st.samples.back());
+  }
+  st.trajectory = {3, 12345, 1280, 256, 45};
+  st.wall_seconds = 12.5;
+  return st;
+}
+
+void expect_same(const RunState& a, const RunState& b) {
+  EXPECT_EQ(a.config_toml, b.config_toml);
+  EXPECT_EQ(a.step, b.step);
+  EXPECT_EQ(a.box_strain_origin, b.box_strain_origin);
+  EXPECT_EQ(a.particles.x, b.particles.x);
+  EXPECT_EQ(a.particles.y, b.particles.y);
+  EXPECT_EQ(a.particles.theta, b.particles.theta);
+  EXPECT_EQ(a.particles.R, b.particles.R);
+  EXPECT_EQ(a.particles.a, b.particles.a);
+  EXPECT_EQ(a.particles.area, b.particles.area);
+  EXPECT_EQ(a.particles.I, b.particles.I);
+  EXPECT_EQ(a.particles.dI, b.particles.dI);
+  EXPECT_EQ(a.particles.type, b.particles.type);
+  EXPECT_EQ(a.L, b.L);
+  EXPECT_EQ(a.gamma, b.gamma);
+  EXPECT_EQ(a.nlist.built, b.nlist.built);
+  EXPECT_EQ(a.nlist.builds, b.nlist.builds);
+  EXPECT_EQ(a.nlist.gamma_ref, b.nlist.gamma_ref);
+  EXPECT_EQ(a.nlist.xr, b.nlist.xr);
+  EXPECT_EQ(a.nlist.thr, b.nlist.thr);
+  EXPECT_EQ(a.nlist.start, b.nlist.start);
+  EXPECT_EQ(a.nlist.nbr, b.nlist.nbr);
+  ASSERT_EQ(a.samples.size(), b.samples.size());
+  for (std::size_t i = 0; i < a.samples.size(); ++i) {
+    EXPECT_EQ(0, std::memcmp(&a.samples[i], &b.samples[i], sizeof(Sample))) << i;
+  }
+  EXPECT_EQ(a.trajectory.frames, b.trajectory.frames);
+  EXPECT_EQ(a.trajectory.file_size, b.trajectory.file_size);
+  EXPECT_EQ(a.trajectory.index_entries, b.trajectory.index_entries);
+  EXPECT_EQ(a.wall_seconds, b.wall_seconds);
+}
+
+void expect_refused(const std::string& path, const std::string& why) {
+  try {
+    load_checkpoint(path);
+    ADD_FAILURE() << "loaded a damaged checkpoint: " << why;
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("refused"), std::string::npos) << e.what();
+  }
+}
+
+} // namespace
+
+TEST(Checkpoint, RoundTripIsExact) {
+  TmpDir d;
+  const RunState st = some_state();
+  save_checkpoint(d.file("c.bin"), st);
+  expect_same(st, load_checkpoint(d.file("c.bin")));
+}
+
+// A system restored from a checkpoint continues bit for bit like the one never stopped.
+TEST(Checkpoint, ContinuationIsBitForBit) {
+  TmpDir d;
+  System a = testing_support::sheared(128, 4.0, 0.85, 1e-3, 200, 0.45);
+  Config c = a.config;
+  save_checkpoint(d.file("c.bin"), a.state());
+  for (int k = 0; k < 3000; ++k) a.advance(nullptr); // crosses the offset reset at strain 1/2
+  System b(c, load_checkpoint(d.file("c.bin")));
+  for (int k = 0; k < 3000; ++k) b.advance(nullptr);
+  EXPECT_EQ(a.particles.x, b.particles.x);
+  EXPECT_EQ(a.particles.y, b.particles.y);
+  EXPECT_EQ(a.particles.theta, b.particles.theta);
+  EXPECT_EQ(a.box.gamma, b.box.gamma);
+  EXPECT_EQ(a.nlist.builds(), b.nlist.builds());
+  EXPECT_GT(a.nlist.builds(), 2u); // the window includes rebuilds
+}
+
+TEST(Checkpoint, KeepsThePreviousOne) {
+  TmpDir d;
+  RunState st = some_state();
+  save_checkpoint(d.file("c.bin"), st);
+  const std::string first = slurp(d.file("c.bin"));
+  st.step += 1;
+  save_checkpoint(d.file("c.bin"), st);
+  EXPECT_EQ(slurp(d.file("c.bin.prev")), first);
+  EXPECT_EQ(load_checkpoint(d.file("c.bin")).step, st.step);
+}
+
+TEST(Checkpoint, RefusesTruncated) {
+  TmpDir d;
+  save_checkpoint(d.file("c.bin"), some_state());
+  const std::string good = slurp(d.file("c.bin"));
+  for (std::size_t len : {std::size_t{0}, std::size_t{7}, std::size_t{23}, std::size_t{24},
+                          good.size() / 2, good.size() - 1}) {
+    spit(d.file("t.bin"), good.substr(0, len));
+    expect_refused(d.file("t.bin"), "truncated to " + std::to_string(len));
+  }
+}
+
+TEST(Checkpoint, RefusesBitFlips) {
+  TmpDir d;
+  save_checkpoint(d.file("c.bin"), some_state());
+  const std::string good = slurp(d.file("c.bin"));
+  // magic, version, crc, length, and positions spread over the payload
+  for (std::size_t pos : {std::size_t{0}, std::size_t{9}, std::size_t{13}, std::size_t{17},
+                          std::size_t{30}, good.size() / 3, good.size() / 2, good.size() - 1}) {
+    std::string bad = good;
+    bad[pos] = static_cast<char>(bad[pos] ^ 0x10);
+    spit(d.file("f.bin"), bad);
+    expect_refused(d.file("f.bin"), "bit flip at " + std::to_string(pos));
+  }
+}
+
+TEST(Checkpoint, RefusesOtherVersionsAndForeignFiles) {
+  TmpDir d;
+  save_checkpoint(d.file("c.bin"), some_state());
+  std::string v2 = slurp(d.file("c.bin"));
+  const std::uint32_t other = kCheckpointVersion + 1;
+  std::memcpy(&v2[8], &other, 4);
+  spit(d.file("v.bin"), v2);
+  try {
+    load_checkpoint(d.file("v.bin"));
+    ADD_FAILURE() << "loaded another format version";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("format version 2"), std::string::npos) << e.what();
+  }
+  spit(d.file("text.bin"), "[system]\nN = 64\n");
+  expect_refused(d.file("text.bin"), "a TOML file");
+  spit(d.file("zeros.bin"), std::string(4096, '\0'));
+  expect_refused(d.file("zeros.bin"), "zeros");
+  EXPECT_THROW(load_checkpoint(d.file("missing.bin")), CheckpointError);
+}
