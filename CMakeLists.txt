@@ -56,6 +56,8 @@ add_library(shearjam_core
   src/gsd.cpp
   src/checkpoint.cpp
   src/run.cpp
+  src/contacts.cpp
+  src/angle_histogram.cpp
 )
 add_library(shearjam::core ALIAS shearjam_core)
 target_include_directories(shearjam_core PUBLIC include ${CMAKE_BINARY_DIR}/generated)
@@ -63,8 +65,20 @@ target_link_libraries(shearjam_core
   PUBLIC nlohmann_json::nlohmann_json
   PRIVATE shearjam_warnings tomlplusplus::tomlplusplus fmt::fmt hdf5::hdf5 ZLIB::ZLIB)
 
-add_executable(shearjam apps/shearjam.cpp)
-target_link_libraries(shearjam PRIVATE shearjam::core shearjam_warnings CLI11::CLI11 fmt::fmt)
+# Analysis and pictures: depends only on the core library.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+add_library(shearjam_analysis
+  src/analysis/render.cpp
+)
+add_library(shearjam::analysis ALIAS shearjam_analysis)
+target_include_directories(shearjam_analysis PUBLIC include)
+target_link_libraries(shearjam_analysis
+  PUBLIC shearjam::core
+  PRIVATE shearjam_warnings fmt::fmt PkgConfig::CAIRO)
+
+add_executable(shearjam apps/shearjam.cpp apps/render_command.cpp)
+target_link_libraries(shearjam PRIVATE shearjam::core shearjam::analysis shearjam_warnings CLI11::CLI11 fmt::fmt)
 
 if(SHEARJAM_BUILD_TESTS)
   enable_testing()

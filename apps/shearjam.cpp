@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fmt/format.h>
 
+#include "render_command.hpp"
 #include "shearjam/checkpoint.hpp"
 #include "shearjam/config.hpp"
 #include "shearjam/gsd.hpp"
@@ -67,6 +68,14 @@ int main(int argc, char** argv) {
                 "continue the run in the output directory from its checkpoint (starts it if "
                 "there is none yet)");
   run->add_flag("--quiet", opt.quiet, "no progress output");
+  auto* render = app.add_subcommand("render", "draw a configuration of a run (PNG, SVG or PDF)");
+  shearjam_cli::RenderArgs ra;
+  render->add_option("RUN_DIR", ra.run_dir, "run directory")->required();
+  render->add_option("--frame", ra.frame, "trajectory frame K (default: the final configuration)");
+  render->add_option("--color", ra.color, "orientation (default), size or stress");
+  render->add_flag("--forces", ra.forces, "draw the contact network, width proportional to |F|");
+  render->add_option("--width", ra.width, "picture width in pixels (default 1400)");
+  render->add_option("-o,--output", ra.out, "output file: .png, .svg or .pdf")->required();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -74,6 +83,7 @@ int main(int argc, char** argv) {
     return rc == 0 ? 0 : 2;
   }
   try {
+    if (render->parsed()) return shearjam_cli::render_command(ra);
     const auto cfg = shearjam::load_config(config_path, sets);
     install_stop_handlers();
     opt.stop = &g_stop;

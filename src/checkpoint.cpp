@@ -103,6 +103,14 @@ template <class S, class F> void sample_fields(S& s, F&& f) {
   f(s.nematic_c);
   f(s.nematic_s);
   f(s.rotation_rate);
+  f(s.nonrattlers);
+  f(s.z_nr);
+  f(s.z_nr_once);
+  f(s.ends);
+  f(s.ends_flat);
+  f(s.force_ends);
+  for (auto& v : s.cos_m) f(v);
+  for (auto& v : s.sin_m) f(v);
 }
 
 std::string encode(const RunState& s) {
@@ -131,6 +139,11 @@ std::string encode(const RunState& s) {
   for (auto v : {t.frames, t.file_size, t.index_location, t.index_allocated, t.index_entries})
     w.put(v);
   w.put(s.wall_seconds);
+  w.put(s.angles.width);
+  w.put(s.angles.chunk_len);
+  w.put(s.angles.samples);
+  w.put_vec(s.angles.sums);
+  w.put_vec(s.angles.counts);
   return std::move(w.bytes());
 }
 
@@ -163,7 +176,13 @@ RunState decode(const char* data, std::size_t n, const std::string& path) {
   for (auto* v : {&t.frames, &t.file_size, &t.index_location, &t.index_allocated, &t.index_entries})
     *v = r.get<std::uint64_t>();
   s.wall_seconds = r.get<double>();
+  s.angles.width = r.get<std::uint64_t>();
+  s.angles.chunk_len = r.get<std::uint64_t>();
+  s.angles.samples = r.get<std::uint64_t>();
+  s.angles.sums = r.get_vec<double>();
+  s.angles.counts = r.get_vec<std::uint64_t>();
   if (!r.done()) r.fail();
+  if (s.angles.sums.size() != s.angles.counts.size() * s.angles.width) r.fail();
   // Structural consistency: every per-particle array has N entries, the pair list is sound.
   const std::size_t np = p.x.size();
   for (const auto* v : {&p.y, &p.theta, &p.R, &p.a, &p.area, &p.I, &p.dI})

@@ -38,10 +38,13 @@ void Heun::first_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n,
   const double g = box_strain_at(n);
   box.gamma = lees_edwards_offset(g);
   nl.update(p, box, g);
-  compute_forces(p, box, nl, f_, tot_, sample != nullptr);
+  compute_forces(p, box, nl, f_, tot_, sample != nullptr, sample ? &rec_ : nullptr);
   check_crossed(n);
   overdamped_velocities(p, f_, rate_, vx1_.data(), vy1_.data(), w1_.data());
-  if (sample) measure(p, box, tot_, w1_.data(), rate_, strain_at(n), *sample);
+  if (sample) {
+    measure(p, box, tot_, w1_.data(), rate_, strain_at(n), *sample);
+    measure_contacts(p, rec_, bins_, *sample, hist_);
+  }
 }
 
 void Heun::sample_only(Particles& p, Box& box, NeighborList& nl, std::int64_t n,

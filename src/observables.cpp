@@ -37,6 +37,15 @@ void measure(const Particles& p, const Box& box, const ForceTotals& tot, const d
   out.rotation_rate = -wsum * inv_n / rate;
 }
 
+double contact_direction_deg(double c, double s, int m) {
+  const double period = 360.0 / m;
+  double t = std::atan2(s, c) * 180.0 / std::numbers::pi / m; // (-180/m, 180/m]
+  const double lo = 90.0 - 0.25 * period;
+  while (t <= lo) t += period;
+  while (t > lo + period) t -= period;
+  return t;
+}
+
 StressDerived derive_stress(const double pt[4], double rate) {
   StressDerived d{};
   const double pxx = pt[0], pyy = pt[3], pxy = 0.5 * (pt[1] + pt[2]);

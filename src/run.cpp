@@ -6,6 +6,7 @@
 #include <fstream>
 #include <optional>
 
+#include "shearjam/angle_histogram.hpp"
 #include "shearjam/atomic_file.hpp"
 #include "shearjam/checkpoint.hpp"
 #include "shearjam/gsd.hpp"
@@ -66,6 +67,7 @@ RunResult run(const Config& c, const RunOptions& opt) {
   // Everything is validated before anything on disk changes.
   std::optional<System> sys;
   std::vector<Sample> samples;
+  AngleHistogram angles;
   GsdWriter traj;
   double wall_before = 0.0;
   const bool resuming = opt.resume && fs::exists(ckpt);
@@ -100,6 +102,7 @@ RunResult run(const Config& c, const RunOptions& opt) {
     }
     sys.emplace(c, st);
     samples = std::move(st.samples);
+    angles.restore(std::move(st.angles));
     wall_before = st.wall_seconds;
     if (traj_every > 0) {
       if (st.trajectory.file_size > 0) {
@@ -149,8 +152,9 @@ RunResult run(const Config& c, const RunOptions& opt) {
     st.samples = samples;
     st.trajectory = traj.is_open() ? traj.state() : GsdFileState{};
     st.wall_seconds = wall_before + elapsed();
+    st.angles = angles.state();
     save_checkpoint(ckpt.string(), st);
-    write_timeseries((dir / "timeseries.h5").string(), samples, rate);
+    write_timeseries((dir / "timeseries.h5").string(), samples, rate, &angles, &s.heun.angle_bins());
     last_ckpt = std::chrono::steady_clock::now();
   };
   if (!resuming) checkpoint(); // from here on --resume always has a starting point
@@ -176,6 +180,7 @@ RunResult run(const Config& c, const RunOptions& opt) {
     if (sample_due()) {
       samples.emplace_back();
       s.advance(&samples.back());
+      if (samples.back().strain > c.shear.discard) angles.add(s.heun.sample_histogram());
     } else {
       s.advance(nullptr);
     }
@@ -190,6 +195,7 @@ RunResult run(const Config& c, const RunOptions& opt) {
   if (sample_due()) {
     samples.emplace_back();
     s.heun.sample_only(s.particles, s.box, s.nlist, s.step, samples.back());
+    if (samples.back().strain > c.shear.discard) angles.add(s.heun.sample_histogram());
   }
   if (frame_due()) traj.append(make_frame(s.particles, s.box, static_cast<std::uint64_t>(s.step), s.strain()));
   progress.finish(s.strain(), total_strain, s.step - step0);
@@ -200,7 +206,7 @@ RunResult run(const Config& c, const RunOptions& opt) {
   Performance perf{s.step, wall, s.nlist.builds(), 1};
   const double sample_every = static_cast<double>(every) * rate * dt;
   RunResult r;
-  r.summary = make_summary(c, samples, sample_every, perf);
+  r.summary = make_summary(c, samples, sample_every, perf, angles, s.heun.angle_bins());
   write_gsd_snapshot((dir / "final.gsd").string(),
                      make_frame(s.particles, s.box, static_cast<std::uint64_t>(s.step), s.strain()));
   write_file_atomic((dir / "summary.json").string(), r.summary.dump(2) + "\n");

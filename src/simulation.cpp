@@ -78,6 +78,7 @@ System::System(const Config& c, double skin)
       nlist(skin), heun(c.integrator.dt, c.shear.rate, static_cast<std::size_t>(c.system.N)) {
   box.L = box_length_for(particles, c.system.phi);
   box.gamma = 0.0;
+  heun.enable_contact_analysis(c.system.alpha);
   check_box(c, nlist, particles, box.L);
   if (c.init.from.empty())
     place_random(particles, box, static_cast<std::uint64_t>(c.system.seed), kPlacementGap);
@@ -92,6 +93,7 @@ System::System(const Config& c, const RunState& s, double skin)
     throw CheckpointError("checkpoint: particle count differs from system.N");
   box.L = s.L;
   box.gamma = s.gamma;
+  heun.enable_contact_analysis(c.system.alpha);
   heun.set_box_strain_origin(s.box_strain_origin);
   nlist.restore(s.nlist);
 }

@@ -5,10 +5,17 @@
 #include <span>
 
 #include "shearjam/statistics.hpp"
+#include <functional>
 #include "shearjam/version.hpp"
 
 namespace shearjam {
 namespace {
+
+double mean_of(const std::vector<double>& v) {
+  double s = 0.0;
+  for (double x : v) s += x;
+  return v.empty() ? std::nan("") : s / static_cast<double>(v.size());
+}
 
 nlohmann::json entry(const ErrorEstimate& e) {
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
@@ -82,11 +89,83 @@ nlohmann::json steady_state_observables(const std::vector<Sample>& samples, doub
   t2.converged = ec.converged && es.converged;
   out["theta2_deg"] = entry(t2);
   out["rotation_rate"] = entry(blocked_mean(rot));
+
+  // Contact statistics: ratios of averaged per-particle sums, errors by jackknife.
+  const auto nonr = col([](const Sample& s) { return s.nonrattlers; });
+  const auto znr = col([](const Sample& s) { return s.z_nr; });
+  const auto znr1 = col([](const Sample& s) { return s.z_nr_once; });
+  const auto ends = col([](const Sample& s) { return s.ends; });
+  const auto flat = col([](const Sample& s) { return s.ends_flat; });
+  const auto ctt = col([](const Sample& s) { return s.contacts[0]; });
+  const auto cts = col([](const Sample& s) { return s.contacts[1]; });
+  const auto css = col([](const Sample& s) { return s.contacts[2]; });
+  std::vector<std::vector<double>> cm(3), sm(3);
+  for (int m = 0; m < 3; ++m) {
+    cm[m] = col([m](const Sample& s) { return s.cos_m[m]; });
+    sm[m] = col([m](const Sample& s) { return s.sin_m[m]; });
+  }
+  auto ratio = [&](const char* name, const std::vector<std::span<const double>>& in,
+                   const std::function<double(const std::vector<double>&)>& f) {
+    std::size_t b = 1;
+    bool conv = true;
+    for (const auto& v : in) {
+      const ErrorEstimate e = blocked_mean(v);
+      b = std::max(b, e.block_size);
+      conv = conv && e.converged;
+    }
+    ErrorEstimate e = jackknife(in, b, f);
+    e.converged = conv;
+    out[name] = entry(e);
+  };
+  ratio("Z_no_rattlers", {znr, nonr}, [](const auto& m) { return m[0] / m[1]; });
+  ratio("Z_side_once", {znr1, nonr}, [](const auto& m) { return m[0] / m[1]; });
+  ratio("rattler_fraction", {nonr}, [](const auto& m) { return 1.0 - m[0]; });
+  // Contact types, side-side with double weight (Fig. 18); all contacts, rattlers included.
+  auto frac = [](int k) {
+    return [k](const std::vector<double>& m) {
+      const double w[3] = {m[0], m[1], 2.0 * m[2]};
+      return w[k] / (w[0] + w[1] + w[2]);
+    };
+  };
+  ratio("frac_tip_tip", {ctt, cts, css}, frac(0));
+  ratio("frac_tip_side", {ctt, cts, css}, frac(1));
+  ratio("frac_side_side", {ctt, cts, css}, frac(2));
+  ratio("P_side", {flat, ends}, [](const auto& m) { return m[0] / m[1]; });
+  const char* c_name[3] = {"C2", "C4", "C6"};
+  const char* t_name[3] = {"theta_c2_deg", "theta_c4_deg", "theta_c6_deg"};
+  for (int m = 0; m < 3; ++m) {
+    const int order = 2 * (m + 1);
+    ratio(c_name[m], {cm[m], sm[m], ends},
+          [](const auto& v) { return contact_order(v[0], v[1], v[2]); });
+    // An angle modulo P: jackknife its deviation from the full estimate, wrapped to (-P/2, P/2].
+    const double period = 360.0 / order;
+    const double t0 = contact_direction_deg(mean_of(cm[m]), mean_of(sm[m]), order);
+    ratio(t_name[m], {cm[m], sm[m]}, [order, period, t0](const auto& v) {
+      double d = contact_direction_deg(v[0], v[1], order) - t0;
+      d -= period * std::round(d / period);
+      return t0 + d;
+    });
+  }
   return out;
 }
 
+nlohmann::json contact_angle_block(const AngleHistogram& angles, const AngleBins& bins) {
+  const auto r = angles.result(bins);
+  auto arr = [](const std::vector<double>& v) {
+    nlohmann::json a = nlohmann::json::array();
+    for (double x : v) a.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json());
+    return a;
+  };
+  return {{"theta_edges", arr(bins.theta_edges())}, {"u_edges", arr(bins.u_edges())},
+          {"P", arr(r.P[2])},          {"P_err", arr(r.P_err[2])},
+          {"R", arr(r.R[2])},          {"R_err", arr(r.R_err[2])},
+          {"P_small", arr(r.P[0])},    {"P_big", arr(r.P[1])},
+          {"samples", angles.samples()}, {"converged", r.converged}};
+}
+
 nlohmann::json make_summary(const Config& c, const std::vector<Sample>& samples,
-                            double sample_every, const Performance& perf) {
+                            double sample_every, const Performance& perf,
+                            const AngleHistogram& angles, const AngleBins& bins) {
   std::size_t used = 0;
   for (const auto& s : samples) used += s.strain > c.shear.discard;
   const double total = samples.empty() ? 0.0 : samples.back().strain;
@@ -98,6 +177,11 @@ nlohmann::json make_summary(const Config& c, const std::vector<Sample>& samples,
                  {"samples", used},
                  {"sample_every", sample_every}};
   j["observables"] = steady_state_observables(samples, c.shear.discard, c.shear.rate);
+  const auto r = angles.result(bins);
+  auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
+  j["observables"]["R_half_pi"] = {{"mean", num(r.R_half_pi)}, {"err", num(r.R_half_pi_err)},
+                                   {"blocks", angles.samples()}, {"converged", r.converged}};
+  j["contact_angle"] = contact_angle_block(angles, bins);
   j["performance"] = {{"steps", perf.steps},
                       {"wall_seconds", perf.wall_seconds},
                       {"steps_per_second",

@@ -50,7 +50,8 @@ const std::vector<std::string>& timeseries_names() {
       "p_dis_yx", "p_dis_yy", "p_xx",     "p_xy",    "p_yx",    "p_yy",            "p",
       "sigma",    "sigma_xy", "N1",       "theta_minus_deg",    "eta",             "eta_p",
       "mu",       "J",        "energy",   "Z",       "Z_tip_tip", "Z_tip_side",    "Z_side_side",
-      "S2",       "theta2_deg", "rotation_rate"};
+      "S2",       "theta2_deg", "rotation_rate", "Z_no_rattlers", "rattler_fraction",
+      "Z_side_once", "P_side", "C2", "C4", "C6", "theta_c2_deg", "theta_c4_deg", "theta_c6_deg"};
   return names;
 }
 
@@ -63,10 +64,16 @@ std::vector<double> timeseries_row(const Sample& s, double rate) {
           pt[3],        d.p,         d.sigma,     d.sigma_xy,   d.N1,             d.theta_minus_deg,
           d.eta,        d.eta_p,     d.mu,        d.J,          s.energy,         s.Z,
           s.contacts[0], s.contacts[1], s.contacts[2], nematic_S2(s.nematic_c, s.nematic_s),
-          nematic_theta2_deg(s.nematic_c, s.nematic_s), s.rotation_rate};
+          nematic_theta2_deg(s.nematic_c, s.nematic_s), s.rotation_rate,
+          s.z_nr / s.nonrattlers, 1.0 - s.nonrattlers, s.z_nr_once / s.nonrattlers,
+          s.ends_flat / s.ends, contact_order(s.cos_m[0], s.sin_m[0], s.ends),
+          contact_order(s.cos_m[1], s.sin_m[1], s.ends), contact_order(s.cos_m[2], s.sin_m[2], s.ends),
+          contact_direction_deg(s.cos_m[0], s.sin_m[0], 2), contact_direction_deg(s.cos_m[1], s.sin_m[1], 4),
+          contact_direction_deg(s.cos_m[2], s.sin_m[2], 6)};
 }
 
-void write_timeseries(const std::string& path, const std::vector<Sample>& samples, double rate) {
+void write_timeseries(const std::string& path, const std::vector<Sample>& samples, double rate,
+                      const AngleHistogram* angles, const AngleBins* bins) {
   const auto& names = timeseries_names();
   std::vector<std::vector<double>> cols(names.size(), std::vector<double>(samples.size()));
   for (std::size_t i = 0; i < samples.size(); ++i) {
@@ -80,6 +87,23 @@ void write_timeseries(const std::string& path, const std::vector<Sample>& sample
     for (std::size_t k = 0; k < names.size(); ++k)
       write_1d(file.id, names[k], cols[k].data(), samples.size());
     write_attr(file.id, "rate", rate);
+    if (angles && bins) {
+      const auto r = angles->result(*bins);
+      H5Id g(H5Gcreate2(file.id, "contact_angle", H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT), H5Gclose);
+      const auto te = bins->theta_edges();
+      write_1d(g.id, "theta_edges", te.data(), te.size());
+      write_1d(g.id, "u_edges", bins->u_edges().data(), bins->u_edges().size());
+      const char* sp[3] = {"_small", "_big", ""};
+      for (int k = 0; k < 3; ++k) {
+        const hsize_t nb = bins->size();
+        write_1d(g.id, std::string("P") + sp[k], r.P[k].data(), nb);
+        write_1d(g.id, std::string("P_err") + sp[k], r.P_err[k].data(), nb);
+        write_1d(g.id, std::string("R") + sp[k], r.R[k].data(), nb);
+        write_1d(g.id, std::string("R_err") + sp[k], r.R_err[k].data(), nb);
+        write_1d(g.id, std::string("F") + sp[k], r.F[k].data(), nb);
+      }
+      write_attr(g.id, "samples", static_cast<double>(angles->samples()));
+    }
   });
 }
 

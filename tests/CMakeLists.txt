@@ -13,11 +13,14 @@ add_executable(shearjam_unit_tests
   unit/test_config.cpp
   unit/test_checkpoint.cpp
   unit/test_gsd.cpp
+  unit/test_contacts.cpp
+  unit/test_render.cpp
 )
 target_include_directories(shearjam_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(shearjam_unit_tests PRIVATE
   SHEARJAM_BAD_INPUTS="${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs.tsv")
-target_link_libraries(shearjam_unit_tests PRIVATE shearjam::core shearjam_warnings GTest::gtest_main)
+target_link_libraries(shearjam_unit_tests PRIVATE shearjam::core shearjam::analysis shearjam_warnings
+  GTest::gtest_main PkgConfig::CAIRO)
 gtest_discover_tests(shearjam_unit_tests DISCOVERY_TIMEOUT 60)
 
 # Physics validation: whole-dynamics checks (default suite; each finishes in seconds).

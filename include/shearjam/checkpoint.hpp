@@ -11,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "shearjam/angle_histogram.hpp"
 #include "shearjam/gsd.hpp"
 #include "shearjam/neighbor_list.hpp"
 #include "shearjam/observables.hpp"
@@ -22,7 +23,7 @@ class CheckpointError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr std::uint32_t kCheckpointVersion = 1;
+inline constexpr std::uint32_t kCheckpointVersion = 2; // 2: contact statistics
 
 struct RunState {
   std::string config_toml;  // resolved configuration of the run (to_toml)
@@ -34,6 +35,7 @@ struct RunState {
   std::vector<Sample> samples;   // every sample so far, in order
   GsdFileState trajectory;       // trajectory.gsd as of this step (frames = 0: none)
   double wall_seconds = 0.0;     // wall time spent on the run so far
+  AngleHistogram::State angles;  // steady-state contact-angle histograms
 };
 
 // Writes the checkpoint atomically; the previous file at path, if any, becomes path + ".prev".

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "shearjam/box.hpp"
+#include "shearjam/contacts.hpp"
 #include "shearjam/forces.hpp"
 #include "shearjam/neighbor_list.hpp"
 #include "shearjam/observables.hpp"
@@ -60,6 +61,12 @@ public:
   double dt() const { return dt_; }
   double rate() const { return rate_; }
   const ForceField& forces() const { return f_; }
+  // Contact statistics at every sample (contacts.hpp), binned for asphericity alpha.
+  void enable_contact_analysis(double alpha) { bins_ = AngleBins(alpha); }
+  const AngleBins& angle_bins() const { return bins_; }
+  // The contact-angle histogram and the contacts of the last sampled configuration.
+  const std::vector<double>& sample_histogram() const { return hist_; }
+  const std::vector<ContactRecord>& sample_contacts() const { return rec_; }
   const ForceTotals& totals() const { return tot_; }
 
 private:
@@ -68,6 +75,9 @@ private:
 
   double dt_, rate_;
   double gamma0_ = 0.0;
+  AngleBins bins_{0.0};
+  std::vector<ContactRecord> rec_;
+  std::vector<double> hist_;
   ForceField f_;
   ForceTotals tot_;
   std::vector<double> x0_, y0_, th0_, vx1_, vy1_, w1_, vx2_, vy2_, w2_;

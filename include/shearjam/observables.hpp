@@ -1,6 +1,7 @@
 #pragma once
 // Instantaneous observables of one configuration (paper Sec. II B): sampled every
 // sample_every strain, averaged in statistics/summary code.
+#include <cmath>
 #include <cstdint>
 
 #include "shearjam/box.hpp"
@@ -19,6 +20,15 @@ struct Sample {
   double nematic_c = 0.0;  // <cos 2 theta> over particles
   double nematic_s = 0.0;  // <sin 2 theta> over particles
   double rotation_rate = 0.0; // -<d theta/dt> / rate over particles
+  // Contact statistics (contacts.hpp), all per particle (divided by N):
+  double nonrattlers = 0.0; // fraction of particles that are not rattlers
+  double z_nr = 0.0;        // contact ends among non-rattlers, side-side twice
+  double z_nr_once = 0.0;   // the same, side-side once
+  double ends = 0.0;        // contact ends (2 per contact, rattlers included)
+  double ends_flat = 0.0;   // of which located on flat sides
+  double force_ends = 0.0;  // sum of |F| over contact ends (Eq. 44: F_total)
+  double cos_m[3] = {};     // sum over ends of cos(m theta), m = 2, 4, 6 (Eq. 40)
+  double sin_m[3] = {};
 };
 
 // Fills a Sample from the first Heun stage: the elastic pair loop totals, and the angular
@@ -32,6 +42,13 @@ struct StressDerived {
   double p, sigma, sigma_xy, N1, theta_minus_deg, eta, eta_p, mu, J;
 };
 StressDerived derive_stress(const double ptot[4], double rate);
+
+// Contact order parameter C_m = |<e^{i m theta}>| (Eq. 40) from sums over contact ends, and
+// its direction theta_m in degrees (Eq. 41), meaningful modulo P = 360/m: reported in
+// (90 - P/4, 90 + 3P/4], which holds the flat-side direction 90 for every m and, for m = 2,
+// the tips at 180, both away from the interval's ends.
+inline double contact_order(double c, double s, double ends) { return std::hypot(c, s) / ends; }
+double contact_direction_deg(double c, double s, int m);
 
 // S2 = |<e^{2 i theta}>| and director angle theta2 in degrees, (-90, 90].
 inline double nematic_S2(double c, double s) { return std::hypot(c, s); }

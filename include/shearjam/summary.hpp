@@ -6,6 +6,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "shearjam/angle_histogram.hpp"
 #include "shearjam/config.hpp"
 #include "shearjam/observables.hpp"
 
@@ -24,7 +25,12 @@ struct Performance {
 nlohmann::json steady_state_observables(const std::vector<Sample>& samples, double discard,
                                         double rate);
 
+// The contact_angle block: theta_edges (radians, [0, pi]), u_edges, P, P_err, R, R_err (both
+// species), P_small, P_big.
+nlohmann::json contact_angle_block(const AngleHistogram& angles, const AngleBins& bins);
+
 nlohmann::json make_summary(const Config& c, const std::vector<Sample>& samples,
-                            double sample_every, const Performance& perf);
+                            double sample_every, const Performance& perf,
+                            const AngleHistogram& angles, const AngleBins& bins);
 
 } // namespace shearjam

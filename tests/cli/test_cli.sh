@@ -34,8 +34,18 @@ $py - <<'PY' || fail "read-back"
 import json, h5py, numpy as np
 s = json.load(open("r1/summary.json"))
 for k in ["p","p_el","p_dis","sigma","sigma_xy","N1","theta_minus_deg","eta","eta_p","mu","J",
-          "energy","Z","S2","theta2_deg","rotation_rate"]:
+          "energy","Z","S2","theta2_deg","rotation_rate",
+          "Z_no_rattlers", "rattler_fraction", "Z_side_once", "frac_side_side", "frac_tip_side",
+          "frac_tip_tip", "P_side", "C2", "C4", "C6", "theta_c2_deg", "theta_c4_deg",
+          "theta_c6_deg", "R_half_pi"]:
     assert set(["mean","err"]) <= set(s["observables"][k]), k
+ca = s["contact_angle"]
+nb = len(ca["P"])
+assert len(ca["theta_edges"]) == nb + 1 and len(ca["R"]) == nb and len(ca["P_err"]) == nb
+assert abs(ca["theta_edges"][0]) < 1e-15 and abs(ca["theta_edges"][-1] - np.pi) < 1e-15
+g = h5py.File("r1/timeseries.h5", "r")["contact_angle"]
+assert np.allclose(g["P"][:], np.array(ca["P"], dtype=float), equal_nan=True)
+assert np.allclose(g["theta_edges"][:], ca["theta_edges"])
 assert s["strain"]["samples"] == 40, s["strain"]
 assert s["config"]["system"]["N"] == 64 and s["config"]["shear"]["discard"] == 0.1
 assert s["performance"]["threads"] == 1 and s["performance"]["steps"] == 25000
@@ -57,6 +67,14 @@ assert f.particles.N == 64 and L > 0 and abs(f.log["shearjam/strain"][0] - 0.5) 
 x = f.log["particles/shearjam/x"]
 assert x.shape == (64,) and (x >= 0).all() and (x < L).all()
 PY
+
+# pictures of the final configuration and of a trajectory frame
+"$SHEARJAM" render r1 -o pic.png > /dev/null || fail "render png"
+"$SHEARJAM" render r1 --color stress --forces -o pic.pdf > /dev/null || fail "render pdf"
+head -c 8 pic.png | od -An -c | grep -q 'P   N   G' || fail "not a PNG"
+head -c 5 pic.pdf | grep -q '%PDF-' || fail "not a PDF"
+set +e; "$SHEARJAM" render r1 --color rainbow -o x.png 2> err.txt; rc=$?; set -e
+[ $rc -eq 2 ] && grep -q 'allowed: orientation, size, stress' err.txt || fail "render bad color: $rc"
 
 # --set overrides reach the run and the resolved config
 "$SHEARJAM" run small.toml --set shear.strain=0.2 --set system.seed=7 --out r2 --quiet > /dev/null

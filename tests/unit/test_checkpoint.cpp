@@ -144,7 +144,7 @@ TEST(Checkpoint, RefusesOtherVersionsAndForeignFiles) {
     load_checkpoint(d.file("v.bin"));
     ADD_FAILURE() << "loaded another format version";
   } catch (const CheckpointError& e) {
-    EXPECT_NE(std::string(e.what()).find("format version 2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("format version " + std::to_string(other)), std::string::npos) << e.what();
   }
   spit(d.file("text.bin"), "[system]\nN = 64\n");
   expect_refused(d.file("text.bin"), "a TOML file");
