@@ -68,14 +68,24 @@ target_link_libraries(shearjam_core
 # Analysis and pictures: depends only on the core library.
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+find_package(GSL REQUIRED)
 add_library(shearjam_analysis
   src/analysis/render.cpp
+  src/analysis/least_squares.cpp
+  src/analysis/runs.cpp
+  src/analysis/rheology.cpp
+  src/analysis/analyze.cpp
 )
 add_library(shearjam::analysis ALIAS shearjam_analysis)
 target_include_directories(shearjam_analysis PUBLIC include)
 target_link_libraries(shearjam_analysis
   PUBLIC shearjam::core
-  PRIVATE shearjam_warnings fmt::fmt PkgConfig::CAIRO)
+  PRIVATE shearjam_warnings fmt::fmt PkgConfig::CAIRO GSL::gsl tomlplusplus::tomlplusplus)
+target_include_directories(shearjam_analysis PRIVATE ${CMAKE_BINARY_DIR}/generated)
+# The figure script is compiled into the binary, so `shearjam analyze` works from any directory.
+file(READ ${CMAKE_SOURCE_DIR}/scripts/figures.py SHEARJAM_FIGURES_PY)
+configure_file(src/analysis/figures_script.hpp.in ${CMAKE_BINARY_DIR}/generated/shearjam/figures_script.hpp @ONLY)
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scripts/figures.py)
 
 add_executable(shearjam apps/shearjam.cpp apps/render_command.cpp)
 target_link_libraries(shearjam PRIVATE shearjam::core shearjam::analysis shearjam_warnings CLI11::CLI11 fmt::fmt)

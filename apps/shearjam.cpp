@@ -6,8 +6,10 @@
 #include <csignal>
 #include <cstdio>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "render_command.hpp"
+#include "shearjam/analysis/analyze.hpp"
 #include "shearjam/checkpoint.hpp"
 #include "shearjam/config.hpp"
 #include "shearjam/gsd.hpp"
@@ -76,6 +78,13 @@ int main(int argc, char** argv) {
   render->add_flag("--forces", ra.forces, "draw the contact network, width proportional to |F|");
   render->add_option("--width", ra.width, "picture width in pixels (default 1400)");
   render->add_option("-o,--output", ra.out, "output file: .png, .svg or .pdf")->required();
+  auto* analyze = app.add_subcommand("analyze", "fits and figures from finished runs");
+  shearjam::AnalyzeOptions ao;
+  analyze->add_option("RUN_DIR_OR_GLOB", ao.inputs, "run directories (searched recursively) or globs")->required();
+  analyze->add_option("--out", ao.out, "output directory for runs.csv, points.csv, fits.json, fig_*")->required();
+  analyze->add_option("--config", ao.config_path, "analysis.toml (all keys optional)");
+  analyze->add_option("--bootstrap", ao.bootstrap, "bootstrap resamples over runs for the phi_J and scaling fits");
+  analyze->add_flag("!--no-figures", ao.figures, "write the tables and fits only");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -84,6 +93,15 @@ int main(int argc, char** argv) {
   }
   try {
     if (render->parsed()) return shearjam_cli::render_command(ra);
+    if (analyze->parsed()) {
+      const auto rep = shearjam::analyze(ao);
+      for (const auto& w : rep.warnings) fmt::print(stderr, "shearjam analyze: warning: {}\n", w);
+      fmt::print("analyze: {} runs, {} state points -> {}/runs.csv, points.csv, fits.json\n", rep.runs,
+                 rep.points, ao.out);
+      if (!rep.figures.empty())
+        fmt::print("analyze: {} figures in {}: {}\n", rep.figures.size(), ao.out, fmt::join(rep.figures, " "));
+      return 0;
+    }
     const auto cfg = shearjam::load_config(config_path, sets);
     install_stop_handlers();
     opt.stop = &g_stop;

@@ -15,6 +15,7 @@ add_executable(shearjam_unit_tests
   unit/test_gsd.cpp
   unit/test_contacts.cpp
   unit/test_render.cpp
+  unit/test_fits.cpp
 )
 target_include_directories(shearjam_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(shearjam_unit_tests PRIVATE
@@ -57,3 +58,9 @@ add_test(NAME cli.resume
   COMMAND ${CMAKE_COMMAND} -E env SHEARJAM=$<TARGET_FILE:shearjam>
           bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_resume.sh ${CMAKE_CURRENT_BINARY_DIR}/cli-resume)
 set_tests_properties(cli.resume PROPERTIES LABELS cli RUN_SERIAL TRUE)
+
+# Rheology analysis end to end on synthetic runs (fits.json keys, figures, bad inputs).
+add_test(NAME cli.analyze
+  COMMAND ${CMAKE_COMMAND} -E env SHEARJAM=$<TARGET_FILE:shearjam>
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_analyze.sh ${CMAKE_CURRENT_BINARY_DIR}/cli-analyze)
+set_tests_properties(cli.analyze PROPERTIES LABELS cli)

@@ -2,14 +2,8 @@
 # Every row of tests/bad_inputs.tsv through `shearjam run`: exit status 2, a one-line message
 # containing the expected text, no output directory created, and an existing run directory
 # given as --out left exactly as it was.
-set -euo pipefail
-work="$1"
 table="$2"
-rm -rf "$work"
-mkdir -p "$work"
-cd "$work"
-fail() { echo "FAIL: $*" >&2; exit 1; }
-fingerprint() { (cd "$1" && find . -type f -printf '%p %s %T@\n' | sort && cat ./* | md5sum); }
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh" "$1"
 
 printf '[system]\nN = 32\nalpha = 1.0\nphi = 0.6\n[shear]\nrate = 1e-2\nstrain = 0.2\ndiscard = 0.1\n' > ok.toml
 "$SHEARJAM" run ok.toml --out existing --quiet > /dev/null || fail "good run"

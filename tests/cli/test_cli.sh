@@ -2,13 +2,7 @@
 # End-to-end test of `shearjam run`: outputs exist and are complete, timeseries.h5 reads back
 # with Debian's h5py (final.gsd with python3-gsd) and agrees with summary.json, bad input exits 2 and writes nothing, an
 # existing run is not overwritten without --force.
-set -euo pipefail
-work="$1"
-rm -rf "$work"
-mkdir -p "$work"
-cd "$work"
-py=/usr/bin/python3
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh" "$1"
 
 cat > small.toml <<'TOML'
 [system]

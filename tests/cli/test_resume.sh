@@ -4,16 +4,8 @@
 # results bit for bit identical to an uninterrupted run; extending a finished run by raising
 # shear.strain equals running to that strain at once; damaged checkpoints and changed configs
 # are refused without touching anything; trajectories read back with python3-gsd.
-set -euo pipefail
-work="$1"
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-rm -rf "$work"
-mkdir -p "$work"
-cd "$work"
-py=/usr/bin/python3
-fail() { echo "FAIL: $*" >&2; exit 1; }
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh" "$1"
 same() { $py "$here/compare_runs.py" "$1" "$2" || fail "$2 is not identical to $1"; }
-fingerprint() { (cd "$1" && find . -type f -printf '%p %s %T@\n' | sort && cat ./* | md5sum); }
 
 cat > run.toml <<'TOML'
 [system]

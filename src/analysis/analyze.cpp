@@ -1,0 +1,74 @@
+#include "shearjam/analysis/analyze.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <sstream>
+#include <sys/wait.h>
+
+#include "shearjam/analysis/rheology.hpp"
+#include "shearjam/analysis/runs.hpp"
+#include "shearjam/atomic_file.hpp"
+#include "shearjam/config.hpp"
+#include "shearjam/figures_script.hpp"
+
+namespace fs = std::filesystem;
+
+namespace shearjam {
+
+AnalyzeReport analyze(const AnalyzeOptions& opt) {
+  if (opt.inputs.empty()) throw ConfigError("analyze: give at least one run directory or glob");
+  if (opt.out.empty()) throw ConfigError("analyze: --out is required");
+  if (opt.bootstrap < 0) throw ConfigError(fmt::format("analyze: --bootstrap {} (allowed: >= 0)", opt.bootstrap));
+  AnalysisConfig cfg;
+  if (!opt.config_path.empty()) {
+    std::ifstream in(opt.config_path);
+    if (!in) throw ConfigError(fmt::format("analyze: --config {}: cannot be read", opt.config_path));
+    std::stringstream ss;
+    ss << in.rdbuf();
+    cfg = parse_analysis_config(ss.str(), opt.config_path);
+  }
+  cfg.bootstrap = opt.bootstrap;
+  AnalyzeReport rep;
+  const Collection col = collect_runs(opt.inputs);
+  rep.warnings = col.warnings;
+  const auto points = combine_runs(col.runs);
+  rep.runs = col.runs.size();
+  rep.points = points.size();
+  const fs::path out(opt.out);
+  fs::create_directories(out);
+  write_file_atomic((out / "runs.csv").string(), runs_csv(col.runs));
+  write_file_atomic((out / "points.csv").string(), points_csv(points));
+  nlohmann::json fits = analyze_points(points, cfg);
+  fits["config"] = {{"herschel_bulkley", {{"rate_max", cfg.hb_rate_max}}},
+                    {"scaling", {{"alpha", cfg.scaling_alpha}, {"phi_min", cfg.phi_min},
+                                 {"phi_max", cfg.phi_max}, {"rate_max", cfg.scaling_rate_max},
+                                 {"order", cfg.order}, {"collapse_rate_max", cfg.collapse_rate_max}}},
+                    {"bootstrap", cfg.bootstrap}};
+  write_file_atomic((out / "fits.json").string(), fits.dump(2) + "\n");
+  if (!opt.figures || col.runs.empty()) return rep;
+  // Remove figures of an earlier analysis so the directory shows what the data now allow.
+  for (const auto& e : fs::directory_iterator(out)) {
+    const auto name = e.path().filename().string();
+    if (name.starts_with("fig_") && (name.ends_with(".png") || name.ends_with(".pdf"))) fs::remove(e.path());
+  }
+  const fs::path script = out / ".figures.py";
+  write_file_atomic(script.string(), kFiguresScript);
+  const std::string cmd = fmt::format("'{}' '{}' '{}'", opt.python, script.string(), out.string());
+  const int rc = std::system(cmd.c_str());
+  fs::remove(script);
+  if (rc != 0)
+    throw std::runtime_error(fmt::format("analyze: the figure script failed (exit {}); fits.json and "
+                                         "the tables are written. Needs {} with python3-matplotlib",
+                                         WIFEXITED(rc) ? WEXITSTATUS(rc) : rc, opt.python));
+  for (const auto& e : fs::directory_iterator(out)) {
+    const auto name = e.path().filename().string();
+    if (name.starts_with("fig_") && name.ends_with(".png")) rep.figures.push_back(name);
+  }
+  std::sort(rep.figures.begin(), rep.figures.end());
+  return rep;
+}
+
+} // namespace shearjam

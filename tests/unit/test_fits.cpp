@@ -1,0 +1,165 @@
+// Rheology fits on synthetic data with known answers: the critical-scaling fit recovers
+// phi_J, beta, y within two errors and its errors are honest (coverage over noise draws);
+// Herschel-Bulkley fits recover p0 and n, and the power-law fit phi_J; damaged summaries are
+// reported by path and skipped.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+
+#include "shearjam/analysis/rheology.hpp"
+#include "shearjam/analysis/runs.hpp"
+#include "tmp_dir.hpp"
+
+using namespace shearjam;
+
+namespace {
+
+// The paper's alpha = 4 values (Sec. III A 2) and a smooth scaling function.
+constexpr double kPhiJ = 0.9058, kBeta = 2.98, kY = 0.85;
+const std::vector<double> kC = {-4.3, 4.0, 1.0};
+
+double scaling_p(double phi, double rate) {
+  const double znu = kBeta + kY, q = kY / znu;
+  const double x = (phi - kPhiJ) / std::pow(rate, 1.0 / znu);
+  return std::pow(rate, q) * std::exp(kC[0] + kC[1] * x + kC[2] * x * x);
+}
+
+struct Data {
+  std::vector<double> phi, rate, p, err;
+};
+
+// The paper's window 0.88 <= phi <= 0.911 at 1e-5 <= rate <= 1e-4, 1% relative noise.
+Data scaling_data(std::mt19937_64& rng, double rel = 0.01) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  Data d;
+  for (double phi : {0.880, 0.885, 0.890, 0.895, 0.900, 0.903, 0.906, 0.908, 0.911})
+    for (double rate : {1e-4, 6e-5, 4e-5, 2e-5, 1e-5}) {
+      const double p = scaling_p(phi, rate);
+      d.phi.push_back(phi);
+      d.rate.push_back(rate);
+      d.err.push_back(rel * p);
+      d.p.push_back(p * (1.0 + rel * g(rng)));
+    }
+  return d;
+}
+
+} // namespace
+
+TEST(ScalingFit, RecoversParametersWithinTwoErrors) {
+  std::mt19937_64 rng(11);
+  const Data d = scaling_data(rng);
+  for (int order : {2, 4}) {
+    const FitResult f = fit_scaling(d.phi, d.rate, d.p, d.err, order);
+    ASSERT_TRUE(f.ok) << f.reason;
+    EXPECT_NEAR(f.p[0], kPhiJ, 2 * f.err[0]) << "order " << order;
+    EXPECT_NEAR(f.p[1], kBeta, 2 * f.err[1]) << "order " << order;
+    EXPECT_NEAR(f.p[2], kY, 2 * f.err[2]) << "order " << order;
+    EXPECT_LT(f.chi2_dof(), 1.6);
+    EXPECT_LT(f.err[0], 0.002); // the data determine phi_J to better than 0.2%
+  }
+}
+
+// Over 60 noise draws the true value lies within one reported error about 68% of the time
+// (binomial 1-sigma spread at n = 60 is 6%; accepted 50-85%).
+TEST(ScalingFit, ErrorsAreHonest) {
+  std::mt19937_64 rng(2024);
+  int inside[3] = {0, 0, 0}, n = 0;
+  const double truth[3] = {kPhiJ, kBeta, kY};
+  for (int draw = 0; draw < 60; ++draw) {
+    const Data d = scaling_data(rng);
+    const FitResult f = fit_scaling(d.phi, d.rate, d.p, d.err, 2);
+    if (!f.ok) continue;
+    ++n;
+    for (int k = 0; k < 3; ++k) inside[k] += std::abs(f.p[k] - truth[k]) < f.err[k];
+  }
+  ASSERT_GE(n, 57);
+  for (int k = 0; k < 3; ++k) {
+    const double frac = static_cast<double>(inside[k]) / n;
+    EXPECT_GT(frac, 0.50) << "parameter " << k;
+    EXPECT_LT(frac, 0.85) << "parameter " << k;
+  }
+}
+
+TEST(ScalingFit, ReportsFailureRatherThanANumber) {
+  std::mt19937_64 rng(5);
+  Data d = scaling_data(rng);
+  d.phi.resize(6), d.rate.resize(6), d.p.resize(6), d.err.resize(6); // too few points
+  EXPECT_FALSE(fit_scaling(d.phi, d.rate, d.p, d.err, 4).ok);
+}
+
+// p = p0 + c rate^n with p0 = 0.5 (phi - 0.90)^1.1, c = 2, n = 0.4; 1% noise.
+TEST(HerschelBulkley, RecoversYieldStressExponentAndPhiJ) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const double phij = 0.90, ybar = 1.1, c = 2.0, nexp = 0.4;
+  std::vector<double> phis, p0, p0e;
+  for (double phi : {0.91, 0.92, 0.93, 0.94, 0.95, 0.96}) {
+    const double y0 = 0.5 * std::pow(phi - phij, ybar);
+    std::vector<double> r, y, e;
+    for (double rate : {1e-6, 3e-6, 1e-5, 3e-5, 1e-4}) {
+      const double v = y0 + c * std::pow(rate, nexp);
+      r.push_back(rate);
+      e.push_back(0.01 * v);
+      y.push_back(v * (1 + 0.01 * g(rng)));
+    }
+    const FitResult f = fit_herschel_bulkley(r, y, e);
+    ASSERT_TRUE(f.ok) << f.reason;
+    EXPECT_NEAR(f.p[0], y0, 2 * f.err[0]) << phi;
+    EXPECT_NEAR(f.p[2], nexp, 2 * f.err[2]) << phi;
+    phis.push_back(phi);
+    p0.push_back(f.p[0]);
+    p0e.push_back(f.err[0]);
+  }
+  const FitResult pw = fit_phi_j_power(phis, p0, p0e);
+  ASSERT_TRUE(pw.ok) << pw.reason;
+  EXPECT_NEAR(pw.p[0], phij, 2 * pw.err[0]);
+  EXPECT_NEAR(pw.p[2], ybar, 2 * pw.err[2]);
+  const FitResult qd = fit_phi_j_quadratic(phis, p0, p0e);
+  ASSERT_TRUE(qd.ok) << qd.reason;
+  EXPECT_NEAR(qd.p[0], phij, 0.005); // a quadratic only approximates exponent 1.1
+}
+
+TEST(Collect, DamagedSummariesAreReportedAndSkipped) {
+  testing_support::TmpDir d;
+  namespace fs = std::filesystem;
+  auto make = [&](const std::string& name, const std::string& summary) {
+    fs::create_directories(d.path / name);
+    std::ofstream(d.path / name / "config.toml") << "[system]\n";
+    if (!summary.empty()) std::ofstream(d.path / name / "summary.json") << summary;
+  };
+  const std::string good = R"({"config": {"system": {"alpha": 4.0, "phi": 0.9, "N": 64, "seed": 1},
+    "shear": {"rate": 1e-4}}, "strain": {"samples": 100, "sample_every": 0.01},
+    "observables": {"p": {"mean": 0.01, "err": 0.001}}})";
+  make("good", good);
+  make("running", "");                       // in progress: no summary yet
+  make("truncated", good.substr(0, 40));     // cut by a crash
+  make("nokeys", R"({"config": {"system": {"alpha": 1}}})");
+  const Collection c = collect_runs({d.path.string()});
+  ASSERT_EQ(c.runs.size(), 1u);
+  EXPECT_EQ(c.runs[0].obs.at("p").mean, 0.01);
+  ASSERT_EQ(c.warnings.size(), 3u);
+  for (const char* name : {"running", "truncated", "nokeys"}) {
+    bool found = false;
+    for (const auto& w : c.warnings) found = found || w.find((d.path / name).string()) != std::string::npos;
+    EXPECT_TRUE(found) << name;
+  }
+}
+
+TEST(Collect, DuplicatesCombineWithInverseVarianceWeights) {
+  RunRecord a, b;
+  a.alpha = b.alpha = 1.0;
+  a.phi = b.phi = 0.85;
+  a.rate = b.rate = 1e-4;
+  a.N = b.N = 1024;
+  a.obs["p"] = {1.0, 0.1};
+  b.obs["p"] = {2.0, 0.2};
+  const auto pts = combine_runs({a, b});
+  ASSERT_EQ(pts.size(), 1u);
+  EXPECT_EQ(pts[0].runs, 2);
+  // weights 100 and 25: (100 * 1 + 25 * 2) / 125 = 1.2, error 1/sqrt(125)
+  EXPECT_NEAR(pts[0].obs.at("p").mean, 1.2, 1e-12);
+  EXPECT_NEAR(pts[0].obs.at("p").err, 1.0 / std::sqrt(125.0), 1e-12);
+}
