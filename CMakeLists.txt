@@ -58,6 +58,7 @@ add_library(shearjam_core
   src/run.cpp
   src/contacts.cpp
   src/angle_histogram.cpp
+  src/sweep_plan.cpp
 )
 add_library(shearjam::core ALIAS shearjam_core)
 target_include_directories(shearjam_core PUBLIC include ${CMAKE_BINARY_DIR}/generated)
@@ -87,8 +88,10 @@ file(READ ${CMAKE_SOURCE_DIR}/scripts/figures.py SHEARJAM_FIGURES_PY)
 configure_file(src/analysis/figures_script.hpp.in ${CMAKE_BINARY_DIR}/generated/shearjam/figures_script.hpp @ONLY)
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/scripts/figures.py)
 
-add_executable(shearjam apps/shearjam.cpp apps/render_command.cpp)
-target_link_libraries(shearjam PRIVATE shearjam::core shearjam::analysis shearjam_warnings CLI11::CLI11 fmt::fmt)
+find_package(MPI REQUIRED COMPONENTS C)
+add_executable(shearjam apps/shearjam.cpp apps/render_command.cpp apps/sweep_command.cpp)
+target_link_libraries(shearjam PRIVATE shearjam::core shearjam::analysis shearjam_warnings CLI11::CLI11 fmt::fmt
+  MPI::MPI_C)
 
 if(SHEARJAM_BUILD_TESTS)
   enable_testing()

@@ -3,7 +3,7 @@ BUILD ?= build
 JOBS ?= 2
 CMAKE_FLAGS ?=
 
-.PHONY: deps build demo test validation bench clean sanitize
+.PHONY: deps build demo demo-run test validation bench clean sanitize
 
 deps:
 	./scripts/install-deps.sh
@@ -12,7 +12,15 @@ build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
 	cmake --build $(BUILD) -j $(JOBS)
 
+# A miniature study: a sweep, its analysis, a picture (a few minutes on 2 cores).
 demo: build
+	./$(BUILD)/shearjam sweep configs/demo-sweep.toml --out demo-study --jobs $(JOBS)
+	./$(BUILD)/shearjam analyze demo-study --out demo-study/analysis
+	./$(BUILD)/shearjam render "demo-study/phi=0.9000/rate=0.001/seed=1" --forces -o demo-study/analysis/configuration.png
+	@echo "demo: state points in demo-study/, tables, fits.json and fig_*.png in demo-study/analysis/"
+
+# One state point with its summary table (~30-60 s).
+demo-run: build
 	./$(BUILD)/shearjam run configs/demo.toml --out demo-run --force
 
 test: build

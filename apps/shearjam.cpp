@@ -9,6 +9,8 @@
 #include <fmt/ranges.h>
 
 #include "render_command.hpp"
+#include "sweep_command.hpp"
+#include <thread>
 #include "shearjam/analysis/analyze.hpp"
 #include "shearjam/checkpoint.hpp"
 #include "shearjam/config.hpp"
@@ -85,6 +87,14 @@ int main(int argc, char** argv) {
   analyze->add_option("--config", ao.config_path, "analysis.toml (all keys optional)");
   analyze->add_option("--bootstrap", ao.bootstrap, "bootstrap resamples over runs for the phi_J and scaling fits");
   analyze->add_flag("!--no-figures", ao.figures, "write the tables and fits only");
+  auto* sweep = app.add_subcommand("sweep", "run every state point of a plan (locally or under mpirun)");
+  shearjam_cli::SweepArgs sa;
+  sa.jobs = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  sweep->add_option("PLAN", sa.plan, "plan: a base config plus a [sweep] section")->required();
+  sweep->add_option("--out", sa.out, "directory of the state points (default: sweep)");
+  sweep->add_option("--jobs", sa.jobs, "local worker processes (default: the number of cores)");
+  sweep->add_flag("--dry-run", sa.dry_run, "list the points, their status and estimated cost");
+  sweep->add_flag("--quiet", sa.quiet, "no progress display");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -93,6 +103,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (render->parsed()) return shearjam_cli::render_command(ra);
+    if (sweep->parsed()) return shearjam_cli::sweep_command(sa);
     if (analyze->parsed()) {
       const auto rep = shearjam::analyze(ao);
       for (const auto& w : rep.warnings) fmt::print(stderr, "shearjam analyze: warning: {}\n", w);

@@ -5,7 +5,7 @@ set -euo pipefail
 pkgs=(
   g++ cmake make pkg-config
   libtomlplusplus-dev libcli11-dev libhdf5-dev libfmt-dev nlohmann-json3-dev
-  zlib1g-dev libcairo2-dev libgsl-dev libgtest-dev libbenchmark-dev
+  zlib1g-dev libcairo2-dev libgsl-dev libopenmpi-dev openmpi-bin libgtest-dev libbenchmark-dev
   python3-numpy python3-h5py python3-gsd python3-matplotlib
 )
 missing=()

@@ -16,6 +16,7 @@ add_executable(shearjam_unit_tests
   unit/test_contacts.cpp
   unit/test_render.cpp
   unit/test_fits.cpp
+  unit/test_sweep_plan.cpp
 )
 target_include_directories(shearjam_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(shearjam_unit_tests PRIVATE
@@ -64,3 +65,9 @@ add_test(NAME cli.analyze
   COMMAND ${CMAKE_COMMAND} -E env SHEARJAM=$<TARGET_FILE:shearjam>
           bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_analyze.sh ${CMAKE_CURRENT_BINARY_DIR}/cli-analyze)
 set_tests_properties(cli.analyze PROPERTIES LABELS cli)
+
+# Sweeps: local pool and mpirun -np 2, interruption and restart, bad plans, [init] previous.
+add_test(NAME cli.sweep
+  COMMAND ${CMAKE_COMMAND} -E env SHEARJAM=$<TARGET_FILE:shearjam>
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_sweep.sh ${CMAKE_CURRENT_BINARY_DIR}/cli-sweep)
+set_tests_properties(cli.sweep PROPERTIES LABELS cli RUN_SERIAL TRUE)

@@ -1,0 +1,35 @@
+#pragma once
+// Sweep plans: a base configuration (the sections and keys of `shearjam run`) plus a [sweep]
+// section whose keys are lists or {start, stop, step} ranges for any config key. The product
+// of the axes gives the state points, each an ordinary run directory with a readable name
+// (alpha=4/phi=0.9000/rate=1e-05/seed=1). Every point is validated when the plan is read.
+#include <string>
+#include <vector>
+
+#include "shearjam/config.hpp"
+
+namespace shearjam {
+
+struct SweepPoint {
+  std::string name;                   // relative run directory
+  std::vector<std::string> overrides; // section.key=value of this point's axis values
+  Config config;                      // resolved and validated
+  int depends_on = -1;                // [init] from = "previous": the point at the next higher rate
+  double cost_seconds = 0;            // estimated single-core wall time
+};
+
+struct SweepPlan {
+  std::vector<std::string> axes; // config keys swept, in plan order
+  std::vector<SweepPoint> points;
+  bool init_previous = false;
+};
+
+// Throws ConfigError naming the key (and the point) for an unknown key, an empty or malformed
+// axis, or a value out of range in any point.
+SweepPlan parse_sweep_plan(const std::string& toml_text, const std::string& source);
+
+// Single-core wall-time estimate of a run (seconds), from the benchmarks in the README:
+// ~65 ns per particle-step for disks, ~170 ns for rods.
+double estimated_cost_seconds(const Config& c);
+
+} // namespace shearjam

@@ -1,0 +1,188 @@
+#include "shearjam/sweep_plan.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <map>
+#include <sstream>
+#include <toml++/toml.h>
+
+#include "shearjam/simulation.hpp"
+
+namespace shearjam {
+namespace {
+
+struct AxisValue {
+  std::string literal; // TOML literal for --set
+  std::string label;   // for the directory name
+};
+
+std::string label_of(const std::string& name, const toml::node& v) {
+  if (auto i = v.as_integer()) return std::to_string(i->get());
+  if (auto f = v.as_floating_point()) {
+    const double d = f->get();
+    if (name == "phi") return fmt::format("{:.4f}", d);
+    return fmt::format("{:g}", d);
+  }
+  if (auto s = v.as_string()) {
+    std::string out;
+    for (char ch : s->get()) out += (std::isalnum(static_cast<unsigned char>(ch)) || ch == '.' || ch == '-') ? ch : '_';
+    return out;
+  }
+  return "value";
+}
+
+std::string literal_of(const toml::node& v) {
+  if (auto i = v.as_integer()) return std::to_string(i->get());
+  if (auto f = v.as_floating_point()) {
+    std::string s = fmt::format("{}", f->get());
+    if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+    return s;
+  }
+  if (auto s = v.as_string()) return "\"" + s->get() + "\"";
+  if (auto b = v.as_boolean()) return b->get() ? "true" : "false";
+  return "";
+}
+
+std::vector<AxisValue> axis_values(const std::string& key, const toml::node& n) {
+  const std::string name = key.substr(key.find('.') + 1);
+  std::vector<AxisValue> out;
+  if (const auto* a = n.as_array()) {
+    for (const auto& v : *a) {
+      if (!(v.is_number() || v.is_string()))
+        throw ConfigError(fmt::format("sweep: \"{}\" holds a value that is neither a number nor a string", key));
+      out.push_back({literal_of(v), label_of(name, v)});
+    }
+  } else if (const auto* t = n.as_table()) {
+    auto get = [&](const char* k) {
+      const auto* v = t->get(k);
+      if (!v || !v->is_number())
+        throw ConfigError(fmt::format("sweep: \"{}\" range needs numbers start, stop, step (missing or not a "
+                                      "number: {})", key, k));
+      return v->is_integer() ? static_cast<double>(v->as_integer()->get()) : v->as_floating_point()->get();
+    };
+    for (auto&& [k, v] : *t)
+      if (k.str() != "start" && k.str() != "stop" && k.str() != "step")
+        throw ConfigError(fmt::format("sweep: \"{}\" range has unknown key {} (allowed: start, stop, step)", key, k.str()));
+    const double start = get("start"), stop = get("stop"), step = get("step");
+    if (!(step > 0) || !std::isfinite(start) || !std::isfinite(stop))
+      throw ConfigError(fmt::format("sweep: \"{}\" range step = {} (allowed: step > 0, finite start and stop)", key, step));
+    const long n_steps = std::lround(std::floor((stop - start) / step + 1e-9));
+    if (n_steps > 100000) throw ConfigError(fmt::format("sweep: \"{}\" range has more than 100000 values", key));
+    for (long k = 0; k <= n_steps; ++k) {
+      // 12 significant digits: 0.80 + 3 * 0.01 is 0.83, not 0.8300000000000001
+      const double v = std::stod(fmt::format("{:.12g}", start + static_cast<double>(k) * step));
+      toml::value<double> node(v);
+      out.push_back({literal_of(node), label_of(name, node)});
+    }
+  } else {
+    throw ConfigError(fmt::format("sweep: \"{}\" must be a list or a range {{start, stop, step}}", key));
+  }
+  if (out.empty()) throw ConfigError(fmt::format("sweep: axis \"{}\" is empty", key));
+  return out;
+}
+
+} // namespace
+
+double estimated_cost_seconds(const Config& c) {
+  const double steps = static_cast<double>(steps_for(c.shear.strain, c.shear.rate, c.integrator.dt));
+  return steps * static_cast<double>(c.system.N) * (c.system.alpha > 0 ? 170e-9 : 65e-9);
+}
+
+SweepPlan parse_sweep_plan(const std::string& text, const std::string& source) {
+  toml::table tbl;
+  try {
+    tbl = toml::parse(text, source);
+  } catch (const toml::parse_error& e) {
+    throw ConfigError(fmt::format("sweep: {}: TOML syntax error at line {}: {}", source, e.source().begin.line,
+                                  e.description()));
+  }
+  SweepPlan plan;
+  std::vector<std::vector<AxisValue>> values;
+  if (const auto* sw = tbl["sweep"].as_table()) {
+    for (auto&& [k, v] : *sw) {
+      const std::string key(k.str());
+      if (key.find('.') == std::string::npos)
+        throw ConfigError(fmt::format("sweep: key \"{}\" must name section.key (e.g. \"system.phi\")", key));
+      plan.axes.push_back(key);
+      values.push_back(axis_values(key, v));
+    }
+  } else if (tbl.contains("sweep")) {
+    throw ConfigError("sweep: [sweep] must be a section");
+  }
+  // Axes in a fixed, readable order (TOML tables do not keep the file's order): the state
+  // variables first, the seed last, anything else alphabetically in between.
+  {
+    static const std::vector<std::string> first = {"system.alpha", "system.phi", "shear.rate"};
+    auto rank = [&](const std::string& k) {
+      const auto it = std::find(first.begin(), first.end(), k);
+      if (it != first.end()) return static_cast<int>(it - first.begin());
+      return k == "system.seed" ? 1000 : 100;
+    };
+    std::vector<std::size_t> perm(plan.axes.size());
+    for (std::size_t i = 0; i < perm.size(); ++i) perm[i] = i;
+    std::stable_sort(perm.begin(), perm.end(), [&](auto a, auto b) { return rank(plan.axes[a]) < rank(plan.axes[b]); });
+    std::vector<std::string> axes;
+    std::vector<std::vector<AxisValue>> vals;
+    for (auto i : perm) axes.push_back(plan.axes[i]), vals.push_back(values[i]);
+    plan.axes = axes;
+    values = vals;
+  }
+  tbl.erase("sweep");
+  if (const auto* init = tbl["init"].as_table())
+    if (const auto* from = init->get("from"); from && from->is_string() && from->as_string()->get() == "previous") {
+      plan.init_previous = true;
+      tbl["init"].as_table()->erase("from");
+    }
+  std::stringstream base;
+  base << tbl;
+  // The product of the axes, the last axis fastest.
+  std::vector<std::size_t> idx(values.size(), 0);
+  for (bool more = true; more;) {
+    SweepPoint p;
+    for (std::size_t a = 0; a < values.size(); ++a) {
+      const std::string& key = plan.axes[a];
+      const std::string name = key.substr(key.find('.') + 1);
+      p.overrides.push_back(key + "=" + values[a][idx[a]].literal);
+      p.name += (p.name.empty() ? "" : "/") + name + "=" + values[a][idx[a]].label;
+    }
+    if (p.name.empty()) p.name = "point";
+    try {
+      p.config = parse_config(base.str(), source, p.overrides);
+    } catch (const ConfigError& e) {
+      throw ConfigError(fmt::format("sweep point {}: {}", p.name, e.what()));
+    }
+    p.cost_seconds = estimated_cost_seconds(p.config);
+    plan.points.push_back(std::move(p));
+    more = false;
+    for (std::size_t a = values.size(); a-- > 0;) {
+      if (++idx[a] < values[a].size()) {
+        more = true;
+        break;
+      }
+      idx[a] = 0;
+    }
+  }
+  for (std::size_t i = 0; i < plan.points.size(); ++i)
+    for (std::size_t j = i + 1; j < plan.points.size(); ++j)
+      if (plan.points[i].name == plan.points[j].name)
+        throw ConfigError(fmt::format("sweep: two points share the directory {} (values that differ only "
+                                      "beyond the name's precision)", plan.points[i].name));
+  if (plan.init_previous) {
+    // Within each group equal in everything but the rate, each point starts from the final
+    // configuration of the next higher rate.
+    std::map<std::string, std::vector<std::size_t>> groups;
+    for (std::size_t i = 0; i < plan.points.size(); ++i) {
+      Config c = plan.points[i].config;
+      c.shear.rate = 0;
+      groups[to_toml(c)].push_back(i);
+    }
+    for (auto& [k, g] : groups) {
+      std::sort(g.begin(), g.end(), [&](auto a, auto b) { return plan.points[a].config.shear.rate > plan.points[b].config.shear.rate; });
+      for (std::size_t q = 1; q < g.size(); ++q) plan.points[g[q]].depends_on = static_cast<int>(g[q - 1]);
+    }
+  }
+  return plan;
+}
+
+} // namespace shearjam
