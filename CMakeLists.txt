@@ -19,7 +19,11 @@ add_library(shearjam_warnings INTERFACE)
 # -ffp-contract=off: no fused multiply-add contraction, so results do not depend on the
 # instruction set a binary (or a multiversioned function) was compiled for. A run can then be
 # checkpointed on one cluster node and resumed bit for bit on another.
-target_compile_options(shearjam_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off)
+# -fno-math-errno -fno-trapping-math: sqrt needs no errno call and selects over floating-point
+# values may be evaluated unconditionally, so the blocked pair kernels vectorise. Both are
+# value-safe: no result changes (unlike -ffast-math, nothing is reassociated or approximated).
+target_compile_options(shearjam_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -ffp-contract=off
+  -fno-math-errno -fno-trapping-math)
 if(SHEARJAM_SANITIZE)
   target_compile_options(shearjam_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer)
   target_link_options(shearjam_warnings INTERFACE -fsanitize=address,undefined)

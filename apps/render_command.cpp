@@ -53,7 +53,7 @@ int render_command(const RenderArgs& a) {
   opt.width_px = a.width;
   std::vector<ContactRecord> contacts;
   if (opt.forces || opt.color == RenderOptions::Color::Stress) {
-    NeighborList nl(kDefaultSkin);
+    NeighborList nl(default_skin(c.system.alpha));
     nl.build(p, box, 0.0);
     ForceField ff;
     ff.resize(p.size());

@@ -28,8 +28,8 @@ void run_steps(benchmark::State& state, double alpha, double phi, double skin) {
       std::max<double>(1.0, static_cast<double>(s.nlist.builds() - builds0));
 }
 
-void BM_StepDisks(benchmark::State& st) { run_steps(st, 0.0, 0.84, kDefaultSkin); }
-void BM_StepRods(benchmark::State& st) { run_steps(st, 4.0, 0.90, kDefaultSkin); }
+void BM_StepDisks(benchmark::State& st) { run_steps(st, 0.0, 0.84, kAutoSkin); }
+void BM_StepRods(benchmark::State& st) { run_steps(st, 4.0, 0.90, kAutoSkin); }
 
 // Skin scan at N = 1024 (skin in units of 0.01 as the second argument).
 void BM_SkinDisks(benchmark::State& st) { run_steps(st, 0.0, 0.84, 0.01 * st.range(1)); }

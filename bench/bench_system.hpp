@@ -6,7 +6,7 @@ namespace shearjam::bench {
 
 // N particles at (alpha, phi), rate 1e-4, after `warm` Heun steps from the random start.
 inline System warmed_system(long N, double alpha, double phi, long warm,
-                            double skin = kDefaultSkin) {
+                            double skin = kAutoSkin) {
   Config c;
   c.system.N = N;
   c.system.alpha = alpha;

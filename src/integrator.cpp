@@ -4,19 +4,28 @@
 #include <fmt/format.h>
 
 #include "shearjam/drag.hpp"
+#include "shearjam/multiversion.hpp"
 
 namespace shearjam {
 
-void overdamped_velocities(const Particles& p, const ForceField& f, double rate, double* vx,
-                           double* vy, double* w) {
+SHEARJAM_MULTIVERSION void overdamped_velocities(const Particles& p, const ForceField& f, double rate,
+                                                 double* __restrict vx, double* __restrict vy,
+                                                 double* __restrict w) {
+  // Raw, non-aliasing pointers: through the vectors' members every store to vx could change
+  // them, which keeps the loop from vectorising.
   const std::size_t n = p.size();
+  const double *__restrict y = p.y.data(), *__restrict area = p.area.data(), *__restrict I = p.I.data(),
+               *__restrict dI = p.dI.data(), *__restrict fx = f.fx.data(), *__restrict fy = f.fy.data(),
+               *__restrict tau = f.tau.data(), *__restrict ux = f.ux.data(), *__restrict uy = f.uy.data();
+  const double disks = f.disks ? 0.0 : 1.0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double inv_a = 1.0 / p.area[i];
-    vx[i] = rate * p.y[i] + f.fx[i] * inv_a;
-    vy[i] = f.fy[i] * inv_a;
-    // f(theta) of Eq. 15 with cos 2theta = ux^2 - uy^2 from the pair loop's spine directions.
-    const double c2 = f.disks ? 0.0 : f.ux[i] * f.ux[i] - f.uy[i] * f.uy[i];
-    w[i] = -rate * drag_f_cos2(c2, p.I[i], p.dI[i]) + f.tau[i] * inv_a / p.I[i];
+    const double inv_a = 1.0 / area[i];
+    vx[i] = rate * y[i] + fx[i] * inv_a;
+    vy[i] = fy[i] * inv_a;
+    // f(theta) of Eq. 15 with cos 2theta = ux^2 - uy^2 from the pair loop's spine directions
+    // (unset for disks, whose f is 1/2).
+    const double c2 = disks * (ux[i] * ux[i] - uy[i] * uy[i]);
+    w[i] = -rate * drag_f_cos2(c2, I[i], dI[i]) + tau[i] * inv_a / I[i];
   }
 }
 
@@ -52,17 +61,23 @@ void Heun::sample_only(Particles& p, Box& box, NeighborList& nl, std::int64_t n,
   first_stage(p, box, nl, n, &sample);
 }
 
-void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample) {
+SHEARJAM_MULTIVERSION void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample) {
   const std::size_t np = p.size();
   first_stage(p, box, nl, n, sample);
-  // predictor
-  for (std::size_t i = 0; i < np; ++i) {
-    x0_[i] = p.x[i];
-    y0_[i] = p.y[i];
-    th0_[i] = p.theta[i];
-    p.x[i] += dt_ * vx1_[i];
-    p.y[i] += dt_ * vy1_[i];
-    p.theta[i] += dt_ * w1_[i];
+  // predictor (raw non-aliasing pointers, so the loop vectorises)
+  {
+    double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict th = p.theta.data();
+    double *__restrict x0 = x0_.data(), *__restrict y0 = y0_.data(), *__restrict th0 = th0_.data();
+    const double *__restrict vx = vx1_.data(), *__restrict vy = vy1_.data(), *__restrict w = w1_.data();
+    const double dt = dt_;
+    for (std::size_t i = 0; i < np; ++i) {
+      x0[i] = x[i];
+      y0[i] = y[i];
+      th0[i] = th[i];
+      x[i] += dt * vx[i];
+      y[i] += dt * vy[i];
+      th[i] += dt * w[i];
+    }
   }
   const double g1 = box_strain_at(n + 1);
   box.gamma = lees_edwards_offset(g1);

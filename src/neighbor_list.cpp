@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "shearjam/geometry.hpp"
+#include "shearjam/multiversion.hpp"
 
 namespace shearjam {
 
@@ -16,19 +17,26 @@ double NeighborList::list_range(const Particles& p) const {
   return 2.0 * amax + 2.0 * rmax + skin_;
 }
 
-bool NeighborList::valid(const Particles& p, double gamma_total) const {
+SHEARJAM_MULTIVERSION bool NeighborList::valid(const Particles& p, double gamma_total) const {
   const double dg = gamma_total - gamma_ref_;
   const double adg = std::abs(dg);
-  double eps_max = 0.0;
+  // Valid when 2 max_i eps_i + |dgamma| (dmax + skin) < skin, i.e. every eps_i below the
+  // threshold: counting the particles at or above it is a plain sum, which vectorises (a max
+  // reduction does not without -ffinite-math-only).
+  const double thresh = 0.5 * (skin_ - adg * (dmax_ + skin_));
+  if (!(thresh > 0.0)) return false;
   const std::size_t n = p.size();
+  const double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict th = p.theta.data(),
+               *__restrict a = p.a.data(), *__restrict xr = xr_.data(), *__restrict yr = yr_.data(),
+               *__restrict thr = thr_.data();
+  std::int64_t over = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double dx = p.x[i] - xr_[i] - dg * yr_[i];
-    const double dy = p.y[i] - yr_[i];
-    const double eps =
-        std::sqrt(dx * dx + dy * dy) + p.a[i] * (std::abs(p.theta[i] - thr_[i]) + adg);
-    eps_max = std::max(eps_max, eps);
+    const double dx = x[i] - xr[i] - dg * yr[i];
+    const double dy = y[i] - yr[i];
+    const double eps = std::sqrt(dx * dx + dy * dy) + a[i] * (std::abs(th[i] - thr[i]) + adg);
+    over += !(eps < thresh);
   }
-  return 2.0 * eps_max + adg * (dmax_ + skin_) < skin_;
+  return over == 0;
 }
 
 void NeighborList::on_wrap(std::size_t i, double ny, double nx, const Box& box,

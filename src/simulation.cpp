@@ -75,7 +75,8 @@ System::System(const Config& c, double skin)
     : config(c),
       particles(make_bidisperse(static_cast<std::size_t>(c.system.N), c.system.alpha,
                                 c.system.radius_ratio)),
-      nlist(skin), heun(c.integrator.dt, c.shear.rate, static_cast<std::size_t>(c.system.N)) {
+      nlist(skin > 0 ? skin : default_skin(c.system.alpha)),
+      heun(c.integrator.dt, c.shear.rate, static_cast<std::size_t>(c.system.N)) {
   box.L = box_length_for(particles, c.system.phi);
   box.gamma = 0.0;
   heun.enable_contact_analysis(c.system.alpha);
@@ -87,7 +88,7 @@ System::System(const Config& c, double skin)
 }
 
 System::System(const Config& c, const RunState& s, double skin)
-    : config(c), particles(s.particles), nlist(skin),
+    : config(c), particles(s.particles), nlist(skin > 0 ? skin : default_skin(c.system.alpha)),
       heun(c.integrator.dt, c.shear.rate, static_cast<std::size_t>(c.system.N)), step(s.step) {
   if (particles.size() != static_cast<std::size_t>(c.system.N))
     throw CheckpointError("checkpoint: particle count differs from system.N");

@@ -15,8 +15,11 @@
 
 namespace shearjam {
 
-// Default Verlet skin (units of 2R_s); see bench/ for the measurement behind it.
-inline constexpr double kDefaultSkin = 0.5;
+// Default Verlet skin (units of 2R_s) by shape, from the Skin benchmark (README, Performance):
+// disks 0.2, rods 0.3. Forces do not depend on the skin at all (listed pairs that do not touch
+// add exact zeros, in the same order), so it only trades list length against rebuilds.
+inline double default_skin(double alpha) { return alpha > 0.0 ? 0.3 : 0.2; }
+inline constexpr double kAutoSkin = -1.0; // System: use default_skin(alpha)
 
 // The state of one run: particles, box, neighbour list, integrator, step counter.
 struct System {
@@ -31,9 +34,9 @@ struct System {
   // init.from the last frame of that GSD file (its Lees-Edwards offset included). Throws
   // ConfigError when the box is too small or the file does not fit the configuration,
   // PlacementError when placement fails.
-  explicit System(const Config& c, double skin = kDefaultSkin);
+  explicit System(const Config& c, double skin = kAutoSkin);
   // Restores the state saved in a checkpoint, which must belong to this configuration.
-  System(const Config& c, const RunState& saved, double skin = kDefaultSkin);
+  System(const Config& c, const RunState& saved, double skin = kAutoSkin);
 
   // The dynamical part of a checkpoint (samples, trajectory and wall time are the caller's).
   RunState state() const;

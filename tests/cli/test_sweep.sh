@@ -15,7 +15,7 @@ N = 64
 alpha = 1.0
 [shear]
 rate = 1e-3
-strain = 1.0
+strain = 2.0
 discard = 0.2
 [output]
 sample_every = 0.01
@@ -56,7 +56,10 @@ for n in $names; do
   "$SHEARJAM" run alone.toml --quiet --out "alone/$n" --set system.phi="$phi" --set shear.rate="$rate" > /dev/null \
     || fail "run $n"
 done
+t0=$(date +%s.%N)
 "$SHEARJAM" sweep plan.toml --out local --jobs 2 --quiet || fail "local sweep"
+T=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { print b - a }') # wall time of a whole sweep
+at() { awk -v a="$T" -v b="$1" 'BEGIN { printf "%.3f", a * b }'; }
 for n in $names; do same "alone/$n" "local/$n"; done
 echo "ok: local sweep identical to single runs"
 "${mpi[@]}" "$SHEARJAM" sweep plan.toml --out mpi --quiet > mpi.log 2>&1 || fail "mpi sweep: $(cat mpi.log)"
@@ -70,10 +73,10 @@ before=$(find local -name summary.json -printf '%p %T@\n' | sort)
 
 # local: SIGTERM mid-sweep, then the same command again
 "$SHEARJAM" sweep plan.toml --out stop --jobs 2 --quiet & pid=$!
-sleep 1.2
+sleep "$(at 0.5)" # the first round of points done, the second running
 kill -TERM $pid
 set +e; wait $pid; rc=$?; set -e
-[ $rc -eq 4 ] || fail "stopped sweep exit $rc"
+[ $rc -eq 4 ] || fail "stopped sweep exit $rc (sweep takes $T s)"
 done_before=$(find stop -name summary.json -printf '%p %T@\n' | sort)
 [ "$(find stop -name checkpoint.bin | wc -l)" -ge 1 ] || fail "no checkpoints after the stop"
 "$SHEARJAM" sweep plan.toml --out stop --jobs 2 --quiet || fail "restarted sweep"
@@ -86,10 +89,11 @@ echo "ok: SIGTERM and restart (local)"
 
 # MPI: kill -9 one worker's run, SIGTERM every rank, restart
 "${mpi[@]}" "$SHEARJAM" sweep plan.toml --out mstop --quiet > mstop.log 2>&1 & mpid=$!
-sleep 1.0
+sleep "$(at 0.5)"
 victim=$(pgrep -f "shearjam run .*--out mstop/" | head -1 || true)
-[ -n "$victim" ] && kill -9 "$victim"
-sleep 0.3
+[ -n "$victim" ] || fail "no running point to kill -9 (sweep takes $T s)"
+kill -9 "$victim"
+sleep "$(at 0.1)"
 pkill -TERM -f "shearjam sweep plan.toml --out mstop" || true
 set +e; wait $mpid; set -e
 "${mpi[@]}" "$SHEARJAM" sweep plan.toml --out mstop --quiet >> mstop.log 2>&1 || fail "mpi restart: $(cat mstop.log)"

@@ -44,6 +44,18 @@ TEST_P(ForcePathVsAllPairs, ManySteps) {
         EXPECT_NEAR(f.fy[i], r.fy[i], 1e-10 * scale);
         EXPECT_NEAR(f.tau[i], r.tau[i], 1e-10 * scale);
       }
+      // The forces-only path (blocked, vectorised kernels: every Heun predictor and unsampled
+      // stage) against the same reference.
+      ForceField g;
+      g.resize(s.particles.size());
+      ForceTotals gt;
+      compute_forces(s.particles, s.box, s.nlist, g, gt, false);
+      EXPECT_EQ(gt.crossed, 0);
+      for (std::size_t i = 0; i < g.fx.size(); ++i) {
+        EXPECT_NEAR(g.fx[i], r.fx[i], 1e-10 * scale);
+        EXPECT_NEAR(g.fy[i], r.fy[i], 1e-10 * scale);
+        EXPECT_NEAR(g.tau[i], r.tau[i], 1e-10 * scale);
+      }
       double vscale = 0.0;
       for (double v : r.virial) vscale = std::max(vscale, std::abs(v));
       for (int c = 0; c < 4; ++c) EXPECT_NEAR(tot.virial[c], r.virial[c], 1e-10 * vscale);
@@ -71,4 +83,26 @@ TEST(NeighborList, SmallBoxFallsBackToAllPairs) {
   const ref::AllPairs r = ref::all_pairs(s.particles, s.box);
   EXPECT_EQ(tot.contacts, static_cast<std::int64_t>(r.contacts.size()));
   for (std::size_t i = 0; i < f.fx.size(); ++i) EXPECT_NEAR(f.fx[i], r.fx[i], 1e-12);
+}
+
+// Both force paths report spines that cross (rods) or coincide (disks) as a blow-up.
+TEST(ForcePaths, CrossedSpinesAreReportedByBoth) {
+  for (double alpha : {0.0, 2.0}) {
+    Particles p = make_bidisperse(2, alpha, 1.0);
+    p.x = {10.0, 10.0};
+    p.y = {10.0, 10.0};
+    p.theta = {0.3, 1.7}; // same centre: rods cross, disks coincide
+    const Box box{20.0, 0.0};
+    NeighborList nl(0.3);
+    nl.build(p, box, 0.0);
+    for (bool totals : {true, false}) {
+      ForceField f;
+      f.resize(2);
+      ForceTotals tot;
+      compute_forces(p, box, nl, f, tot, totals);
+      EXPECT_EQ(tot.crossed, 1) << "alpha " << alpha << " totals " << totals;
+      EXPECT_EQ(tot.crossed_i, 0);
+      EXPECT_EQ(tot.crossed_j, 1);
+    }
+  }
 }
