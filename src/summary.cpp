@@ -149,8 +149,8 @@ nlohmann::json steady_state_observables(const std::vector<Sample>& samples, doub
   return out;
 }
 
-nlohmann::json contact_angle_block(const AngleHistogram& angles, const AngleBins& bins) {
-  const auto r = angles.result(bins);
+nlohmann::json contact_angle_block(const AngleHistogram& angles, const AngleBins& bins,
+                                   const AngleHistogram::Result& r) {
   auto arr = [](const std::vector<double>& v) {
     nlohmann::json a = nlohmann::json::array();
     for (double x : v) a.push_back(std::isfinite(x) ? nlohmann::json(x) : nlohmann::json());
@@ -181,7 +181,7 @@ nlohmann::json make_summary(const Config& c, const std::vector<Sample>& samples,
   auto num = [](double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); };
   j["observables"]["R_half_pi"] = {{"mean", num(r.R_half_pi)}, {"err", num(r.R_half_pi_err)},
                                    {"blocks", angles.samples()}, {"converged", r.converged}};
-  j["contact_angle"] = contact_angle_block(angles, bins);
+  j["contact_angle"] = contact_angle_block(angles, bins, r);
   j["performance"] = {{"steps", perf.steps},
                       {"wall_seconds", perf.wall_seconds},
                       {"steps_per_second",

@@ -26,8 +26,9 @@ nlohmann::json steady_state_observables(const std::vector<Sample>& samples, doub
                                         double rate);
 
 // The contact_angle block: theta_edges (radians, [0, pi]), u_edges, P, P_err, R, R_err (both
-// species), P_small, P_big.
-nlohmann::json contact_angle_block(const AngleHistogram& angles, const AngleBins& bins);
+// species), P_small, P_big; r = angles.result(bins).
+nlohmann::json contact_angle_block(const AngleHistogram& angles, const AngleBins& bins,
+                                   const AngleHistogram::Result& r);
 
 nlohmann::json make_summary(const Config& c, const std::vector<Sample>& samples,
                             double sample_every, const Performance& perf,
