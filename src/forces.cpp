@@ -9,7 +9,6 @@ namespace shearjam {
 namespace {
 
 
-// Disks: the spine distance is the centre distance; contacts are all tip-tip.
 // Raw pointers and box constants of one evaluation, unpacked into locals by each loop: locals,
 // not members reached through references, since stores through fx/fy could alias those and
 // force a reload of every one of them on every pair.
@@ -86,7 +85,8 @@ SHEARJAM_MULTIVERSION void disk_forces_blocked(const Particles& p, const Box& bo
   flush();
 }
 
-template <bool Totals>
+// Disks, sampled evaluations: forces plus stress, energy, contact counts and records. The
+// spine distance is the centre distance; contacts are all tip-tip.
 SHEARJAM_MULTIVERSION void disk_loop(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
                ForceTotals& tot, std::vector<ContactRecord>* rec) {
   const auto [start, nbr, x, y, R, a, ux, uy, fx, fy, tau, n, L, inv_L, gL] = loop_view(p, box, nl, f);
@@ -118,17 +118,15 @@ SHEARJAM_MULTIVERSION void disk_loop(const Particles& p, const Box& box, const N
           tot.crossed_j = j;
         }
       }
-      if constexpr (Totals) {
-        vir[0] += dx * gx;
-        vir[1] += dx * gy;
-        vir[2] += dy * gx;
-        vir[3] += dy * gy;
-        energy += 0.5 * overlap * overlap;
-        contacts += overlap > 0.0;
-        if (rec && overlap > 0.0)
-          rec->push_back({static_cast<std::int32_t>(i), j, ContactType::TipTip, dx, dy, gx, gy,
-                          0.0, 0.0});
-      }
+      vir[0] += dx * gx;
+      vir[1] += dx * gy;
+      vir[2] += dy * gx;
+      vir[3] += dy * gy;
+      energy += 0.5 * overlap * overlap;
+      contacts += overlap > 0.0;
+      if (rec && overlap > 0.0)
+        rec->push_back({static_cast<std::int32_t>(i), j, ContactType::TipTip, dx, dy, gx, gy,
+                        0.0, 0.0});
     }
     fx[i] += fxi;
     fy[i] += fyi;
@@ -257,7 +255,7 @@ SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles& p, const Box& box
   flush();
 }
 
-template <bool Totals>
+// Rods, sampled evaluations: forces, torques, stress, energy, contact types and records.
 SHEARJAM_MULTIVERSION void rod_loop(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
               ForceTotals& tot, std::vector<ContactRecord>* rec) {
   const auto [start, nbr, x, y, R, a, ux, uy, fx, fy, tau, n, L, inv_L, gL] = loop_view(p, box, nl, f);
@@ -273,7 +271,7 @@ SHEARJAM_MULTIVERSION void rod_loop(const Particles& p, const Box& box, const Ne
       Box::minimum_image(dx, dy, L, inv_L, gL);
       const double reach = ai + a[j] + Ri + R[j];
       if (dx * dx + dy * dy >= reach * reach) continue;
-      const PairForce pf = pair_force({dx, dy}, ui, ai, Ri, {ux[j], uy[j]}, a[j], R[j], Totals);
+      const PairForce pf = pair_force({dx, dy}, ui, ai, Ri, {ux[j], uy[j]}, a[j], R[j]);
       if (!pf.contact) continue;
       if (pf.crossed) {
         if (tot.crossed++ == 0) {
@@ -288,17 +286,15 @@ SHEARJAM_MULTIVERSION void rod_loop(const Particles& p, const Box& box, const Ne
       fx[j] -= pf.fx;
       fy[j] -= pf.fy;
       tau[j] += pf.tau_j;
-      if constexpr (Totals) {
-        vir[0] += dx * pf.fx;
-        vir[1] += dx * pf.fy;
-        vir[2] += dy * pf.fx;
-        vir[3] += dy * pf.fy;
-        energy += pf.energy;
-        ++by_type[static_cast<int>(pf.type)];
-        if (rec)
-          rec->push_back({static_cast<std::int32_t>(i), j, pf.type, dx, dy, pf.fx, pf.fy, pf.s,
-                          pf.t});
-      }
+      vir[0] += dx * pf.fx;
+      vir[1] += dx * pf.fy;
+      vir[2] += dy * pf.fx;
+      vir[3] += dy * pf.fy;
+      energy += pf.energy;
+      ++by_type[static_cast<int>(pf.type)];
+      if (rec)
+        rec->push_back({static_cast<std::int32_t>(i), j, pf.type, dx, dy, pf.fx, pf.fy, pf.s,
+                        pf.t});
     }
     fx[i] += fxi;
     fy[i] += fyi;
@@ -330,10 +326,10 @@ void compute_forces(const Particles& p, const Box& box, const NeighborList& nl, 
   std::fill(f.tau.begin(), f.tau.end(), 0.0);
   spine_directions(p, f);
   if (f.disks) {
-    want_totals ? disk_loop<true>(p, box, nl, f, tot, contacts) : disk_forces_blocked(p, box, nl, f, tot);
+    want_totals ? disk_loop(p, box, nl, f, tot, contacts) : disk_forces_blocked(p, box, nl, f, tot);
     return;
   }
-  want_totals ? rod_loop<true>(p, box, nl, f, tot, contacts) : rod_forces_blocked(p, box, nl, f, tot);
+  want_totals ? rod_loop(p, box, nl, f, tot, contacts) : rod_forces_blocked(p, box, nl, f, tot);
 }
 
 } // namespace shearjam
