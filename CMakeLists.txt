@@ -46,6 +46,7 @@ add_library(shearjam_core
   src/particles.cpp
   src/neighbor_list.cpp
   src/forces.cpp
+  src/trig.cpp
   src/integrator.cpp
   src/init.cpp
   src/observables.cpp

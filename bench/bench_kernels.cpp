@@ -32,21 +32,27 @@ void BM_PairForceRods(benchmark::State& state) {
 }
 BENCHMARK(BM_PairForceRods);
 
-void force_eval(benchmark::State& state, double alpha, double phi) {
+void force_eval(benchmark::State& state, double alpha, double phi, bool sampled) {
   System s = bench::warmed_system(1024, alpha, phi, 20000);
   ForceField f;
   f.resize(s.particles.size());
   ForceTotals tot;
   for (auto _ : state) {
-    compute_forces(s.particles, s.box, s.nlist, f, tot, true);
+    compute_forces(s.particles, s.box, s.nlist, f, tot, sampled);
     benchmark::DoNotOptimize(tot.energy);
   }
   state.counters["pairs"] = static_cast<double>(s.nlist.pairs());
   state.SetItemsProcessed(state.iterations() * static_cast<long>(s.nlist.pairs()));
 }
-void BM_ForceEvalDisks(benchmark::State& st) { force_eval(st, 0.0, 0.84); }
-void BM_ForceEvalRods(benchmark::State& st) { force_eval(st, 4.0, 0.90); }
+// Sampled evaluations (forces + stress, energy, contacts: the scalar loops) and forces-only
+// evaluations (the blocked kernels used for nearly every evaluation of a run).
+void BM_ForceEvalDisks(benchmark::State& st) { force_eval(st, 0.0, 0.84, true); }
+void BM_ForceEvalRods(benchmark::State& st) { force_eval(st, 4.0, 0.90, true); }
+void BM_ForcesOnlyDisks(benchmark::State& st) { force_eval(st, 0.0, 0.84, false); }
+void BM_ForcesOnlyRods(benchmark::State& st) { force_eval(st, 4.0, 0.90, false); }
 BENCHMARK(BM_ForceEvalDisks)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ForceEvalRods)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_ForcesOnlyDisks)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
+BENCHMARK(BM_ForcesOnlyRods)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 
 } // namespace

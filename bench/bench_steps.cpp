@@ -15,6 +15,8 @@ void run_steps(benchmark::State& state, double alpha, double phi, double skin) {
   const auto builds0 = s.nlist.builds();
   for (auto _ : state) s.advance(nullptr);
   state.SetItemsProcessed(state.iterations());
+  Sample last; // one sampled step after the timing: the forces-only steps count no contacts
+  s.advance(&last);
   state.counters["steps/s"] = benchmark::Counter(static_cast<double>(state.iterations()),
                                                  benchmark::Counter::kIsRate);
   state.counters["ns/particle-step"] = benchmark::Counter(
@@ -22,7 +24,7 @@ void run_steps(benchmark::State& state, double alpha, double phi, double skin) {
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["pairs/particle"] = static_cast<double>(s.nlist.pairs()) / static_cast<double>(N);
   state.counters["contacts/particle"] =
-      static_cast<double>(s.heun.totals().contacts) / static_cast<double>(N);
+      0.5 * (last.contacts[0] + last.contacts[1] + last.contacts[2]); // touching pairs / N
   state.counters["steps/rebuild"] =
       static_cast<double>(state.iterations()) /
       std::max<double>(1.0, static_cast<double>(s.nlist.builds() - builds0));

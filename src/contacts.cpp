@@ -4,6 +4,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "shearjam/trig.hpp"
+
 namespace shearjam {
 
 namespace {
@@ -89,8 +91,7 @@ void contact_ends(const Particles& p, const ContactRecord& c, ContactEnd out[2])
   const std::int32_t id[2] = {c.i, c.j};
   double ux[2], uy[2];
   for (int e = 0; e < 2; ++e) {
-    ux[e] = std::cos(p.theta[id[e]]);
-    uy[e] = std::sin(p.theta[id[e]]);
+    sin_cos(p.theta[id[e]], uy[e], ux[e]);
   }
   // From the closest point on spine i to that on spine j; c_j - c_i = -(dx, dy).
   const double nx = -c.dx + c.t * ux[1] - c.s * ux[0], ny = -c.dy + c.t * uy[1] - c.s * uy[0];

@@ -1,13 +1,14 @@
 #include "shearjam/forces.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "shearjam/contact.hpp"
 #include "shearjam/multiversion.hpp"
+#include "shearjam/trig.hpp"
 
 namespace shearjam {
 namespace {
-
 
 // Raw pointers and box constants of one evaluation, unpacked into locals by each loop: locals,
 // not members reached through references, since stores through fx/fy could alias those and
@@ -19,77 +20,72 @@ struct LoopView {
   std::size_t n;
   double L, inv_L, gL;
 };
-LoopView loop_view(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f) {
-  return {nl.start().data(), nl.nbr().data(), p.x.data(),  p.y.data(),   p.R.data(),
-          p.a.data(),        f.ux.data(),     f.uy.data(), f.fx.data(),  f.fy.data(),
-          f.tau.data(),      p.size(),        box.L,       1.0 / box.L,  box.gamma * box.L};
+LoopView loop_view(const Particles &p, const Box &box, const NeighborList &nl, ForceField &f) {
+  return {nl.start().data(), nl.nbr().data(), p.x.data(),  p.y.data(),  p.R.data(),
+          p.a.data(),        f.ux.data(),     f.uy.data(), f.fx.data(), f.fy.data(),
+          f.tau.data(),      p.size(),        box.L,       1.0 / box.L, box.gamma * box.L};
 }
 
 // Disks, forces only (the Heun predictor and every unsampled first stage: nearly all
-// evaluations). The pairs are processed in blocks: the separations are gathered into short
-// arrays, the force magnitudes computed in one dependency-free loop that the compiler
-// vectorises (4 pairs per instruction in the x86-64-v3 clone; IEEE arithmetic per lane, so
-// the numbers are those of the scalar code), then scattered to the two particles in pair order.
-SHEARJAM_MULTIVERSION void disk_forces_blocked(const Particles& p, const Box& box, const NeighborList& nl,
-                                               ForceField& f, ForceTotals& tot) {
-  constexpr int B = 64;
-  alignas(64) double bdx[B], bdy[B], bd[B], bc[B];
-  std::int32_t bi[B], bj[B];
-  // Plain locals (not a structured binding: the flush lambda captures by reference, and a
-  // captured aggregate would be reloaded after every store through fx/fy).
-  const std::int32_t* start = nl.start().data();
-  const std::int32_t* nbr = nl.nbr().data();
-  const double *x = p.x.data(), *y = p.y.data(), *R = p.R.data();
+// evaluations). The flat pair list is processed in blocks of B pairs: one dependency-free loop
+// loads both particles of each pair, applies the minimum image and computes the force, which
+// the compiler vectorises (4 pairs per instruction in the x86-64-v3 clone, the loads of x[j]
+// assembled lane by lane; IEEE arithmetic per lane, so the numbers are those of the scalar
+// code); a second loop scatters the forces to the two particles in pair order.
+SHEARJAM_MULTIVERSION void disk_forces_blocked(const Particles &p, const Box &box,
+                                               const NeighborList &nl, ForceField &f,
+                                               ForceTotals &tot) {
+  constexpr std::size_t B = 64;
+  alignas(64) double bgx[B], bgy[B];
+  const std::int32_t *__restrict first = nl.first().data(), *__restrict nbr = nl.nbr().data();
+  const double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict R = p.R.data();
   double *fx = f.fx.data(), *fy = f.fy.data();
-  const std::size_t n = p.size();
+  const std::size_t np = nl.pairs();
   const double L = box.L, inv_L = 1.0 / box.L, gL = box.gamma * box.L;
-  int m = 0;
-  auto flush = [&]() __attribute__((always_inline)) { // inlined: compiled for each clone
-    for (int q = 0; q < m; ++q) {
-      double dx = bdx[q], dy = bdy[q];
+  for (std::size_t k0 = 0; k0 < np; k0 += B) {
+    const std::size_t m = std::min(B, np - k0);
+    const std::int32_t *__restrict I = first + k0, *__restrict J = nbr + k0;
+    std::int64_t coincident = 0;
+    for (std::size_t q = 0; q < m; ++q) {
+      const std::int32_t i = I[q], j = J[q];
+      double dx = x[i] - x[j], dy = y[i] - y[j];
       Box::minimum_image(dx, dy, L, inv_L, gL);
       const double r2 = dx * dx + dy * dy;
-      const double inv = 1.0 / (bd[q] * std::max(std::sqrt(r2), 1e-300));
+      // as in disk_loop: branch-free, one division, coincident centres reported as a blow-up
+      const double inv = 1.0 / ((R[i] + R[j]) * std::max(std::sqrt(r2), 1e-300));
       const double overlap = std::max(0.0, 1.0 - r2 * inv);
-      bc[q] = overlap * inv;
-      bdx[q] = dx;
-      bdy[q] = dy;
+      const double c = overlap * inv;
+      bgx[q] = c * dx;
+      bgy[q] = c * dy;
+      coincident += r2 == 0.0;
     }
-    for (int q = 0; q < m; ++q) {
-      const double gx = bc[q] * bdx[q], gy = bc[q] * bdy[q];
-      fx[bi[q]] += gx;
-      fy[bi[q]] += gy;
-      fx[bj[q]] -= gx;
-      fy[bj[q]] -= gy;
-      if (bdx[q] == 0.0 && bdy[q] == 0.0) [[unlikely]] {
-        if (tot.crossed++ == 0) {
-          tot.crossed_i = bi[q];
-          tot.crossed_j = bj[q];
+    for (std::size_t q = 0; q < m; ++q) {
+      const double gx = bgx[q], gy = bgy[q];
+      fx[I[q]] += gx;
+      fy[I[q]] += gy;
+      fx[J[q]] -= gx;
+      fy[J[q]] -= gy;
+    }
+    if (coincident > 0) [[unlikely]] {
+      for (std::size_t q = 0; q < m; ++q) {
+        double dx = x[I[q]] - x[J[q]], dy = y[I[q]] - y[J[q]];
+        Box::minimum_image(dx, dy, L, inv_L, gL);
+        if (dx * dx + dy * dy == 0.0 && tot.crossed++ == 0) {
+          tot.crossed_i = I[q];
+          tot.crossed_j = J[q];
         }
       }
     }
-    m = 0;
-  };
-  for (std::size_t i = 0; i < n; ++i) {
-    const double xi = x[i], yi = y[i], Ri = R[i];
-    for (std::int32_t k = start[i]; k < start[i + 1]; ++k) {
-      const std::int32_t j = nbr[k];
-      bi[m] = static_cast<std::int32_t>(i);
-      bj[m] = j;
-      bdx[m] = xi - x[j];
-      bdy[m] = yi - y[j];
-      bd[m] = Ri + R[j];
-      if (++m == B) flush();
-    }
   }
-  flush();
 }
 
 // Disks, sampled evaluations: forces plus stress, energy, contact counts and records. The
 // spine distance is the centre distance; contacts are all tip-tip.
-SHEARJAM_MULTIVERSION void disk_loop(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
-               ForceTotals& tot, std::vector<ContactRecord>* rec) {
-  const auto [start, nbr, x, y, R, a, ux, uy, fx, fy, tau, n, L, inv_L, gL] = loop_view(p, box, nl, f);
+SHEARJAM_MULTIVERSION void disk_loop(const Particles &p, const Box &box, const NeighborList &nl,
+                                     ForceField &f, ForceTotals &tot,
+                                     std::vector<ContactRecord> *rec) {
+  const auto [start, nbr, x, y, R, a, ux, uy, fx, fy, tau, n, L, inv_L, gL] =
+      loop_view(p, box, nl, f);
   double vir[4] = {0, 0, 0, 0}, energy = 0.0;
   std::int64_t contacts = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -125,97 +121,113 @@ SHEARJAM_MULTIVERSION void disk_loop(const Particles& p, const Box& box, const N
       energy += 0.5 * overlap * overlap;
       contacts += overlap > 0.0;
       if (rec && overlap > 0.0)
-        rec->push_back({static_cast<std::int32_t>(i), j, ContactType::TipTip, dx, dy, gx, gy,
-                        0.0, 0.0});
+        rec->push_back(
+            {static_cast<std::int32_t>(i), j, ContactType::TipTip, dx, dy, gx, gy, 0.0, 0.0});
     }
     fx[i] += fxi;
     fy[i] += fyi;
   }
-  for (int k = 0; k < 4; ++k) tot.virial[k] = vir[k];
+  for (int k = 0; k < 4; ++k)
+    tot.virial[k] = vir[k];
   tot.energy = energy;
   tot.contacts = contacts;
   tot.by_type[0] = contacts;
 }
 
 // The vectorisable part of rod_forces_blocked for one block (inlined into each clone).
-__attribute__((always_inline)) inline void rod_block(int m, double L, double inv_L, double gL,
-    double* __restrict bdx, double* __restrict bdy, const double* __restrict buxi,
-    const double* __restrict buyi, const double* __restrict buxj, const double* __restrict buyj,
-    const double* __restrict bai, const double* __restrict baj, const double* __restrict bd,
-    double* __restrict bfx, double* __restrict bfy, double* __restrict bti, double* __restrict btj,
-    double* __restrict bflag) {
-    for (int q = 0; q < m; ++q) {
-      double dx = bdx[q], dy = bdy[q];
-      Box::minimum_image(dx, dy, L, inv_L, gL);
-      bdx[q] = dx;
-      bdy[q] = dy;
-      // spine_distance() written out with selects only (no branch, so the loop vectorises);
-      // the expressions are the same, so are the results.
-      const double uix = buxi[q], uiy = buyi[q], ujx = buxj[q], ujy = buyj[q];
-      const double ai = bai[q], aj = baj[q];
-      const double di = dx * uix + dy * uiy, dj = dx * ujx + dy * ujy, cc = uix * ujx + uiy * ujy;
-      const double xj = ujx * dy - ujy * dx, xi = uix * dy - uiy * dx, sn = ujx * uiy - ujy * uix;
-      const double tp = dj + ai * cc, tm = dj - ai * cc, pp = xj + ai * sn, pm = xj - ai * sn;
-      const double tpc = std::min(std::max(tp, -aj), aj), tmc = std::min(std::max(tm, -aj), aj);
-      const double rp = pp * pp + (tp - tpc) * (tp - tpc), rm = pm * pm + (tm - tmc) * (tm - tmc);
-      const double sp = aj * cc - di, sm = -aj * cc - di, qp = -aj * sn - xi, qm = aj * sn - xi;
-      const double spc = std::min(std::max(sp, -ai), ai), smc = std::min(std::max(sm, -ai), ai);
-      const double rq = qp * qp + (sp - spc) * (sp - spc), rn = qm * qm + (sm - smc) * (sm - smc);
-      double r2 = rm, gs = -ai, gt = tmc;
-      bool b = rp < r2;
-      r2 = b ? rp : r2, gs = b ? ai : gs, gt = b ? tpc : gt;
-      b = rn < r2;
-      r2 = b ? rn : r2, gs = b ? smc : gs, gt = b ? -aj : gt;
-      b = rq < r2;
-      r2 = b ? rq : r2, gs = b ? spc : gs, gt = b ? aj : gt;
-      const double dij = bd[q];
-      // 0/1 masks as doubles (comparisons feeding selects), so the whole body vectorises
-      const double crossed = ((pp * pm < 0.0 ? 1.0 : 0.0) * (qp * qm < 0.0 ? 1.0 : 0.0)) + (r2 == 0.0 ? 1.0 : 0.0);
-      const double touch = r2 < dij * dij ? 1.0 : 0.0;
-      const double special = crossed + (std::abs(sn) <= kParallelTolerance ? 1.0 : 0.0);
-      const double r = std::sqrt(std::max(r2, 1e-300));
-      const double inv = 1.0 / (dij * r);
-      const double c = touch * ((1.0 - r2 * inv) * inv);
-      const double gx = c * (dx + gs * uix - gt * ujx);
-      const double gy = c * (dy + gs * uiy - gt * ujy);
-      bfx[q] = gx;
-      bfy[q] = gy;
-      bti[q] = gs * (uix * gy - uiy * gx);
-      btj[q] = -gt * (ujx * gy - ujy * gx);
-      bflag[q] = (touch + crossed > 0.0) ? (special > 0.0 ? 2.0 : 1.0) : 0.0;
-    }
+__attribute__((always_inline)) inline void
+rod_block(int m, double L, double inv_L, double gL, double *__restrict bdx, double *__restrict bdy,
+          const double *__restrict buxi, const double *__restrict buyi,
+          const double *__restrict buxj, const double *__restrict buyj,
+          const double *__restrict bai, const double *__restrict baj, const double *__restrict bd,
+          double *__restrict bfx, double *__restrict bfy, double *__restrict bti,
+          double *__restrict btj, double *__restrict bflag) {
+  for (int q = 0; q < m; ++q) {
+    double dx = bdx[q], dy = bdy[q];
+    Box::minimum_image(dx, dy, L, inv_L, gL);
+    bdx[q] = dx;
+    bdy[q] = dy;
+    // spine_distance() written out with selects only (no branch, so the loop vectorises);
+    // the expressions are the same, so are the results.
+    const double uix = buxi[q], uiy = buyi[q], ujx = buxj[q], ujy = buyj[q];
+    const double ai = bai[q], aj = baj[q];
+    const double di = dx * uix + dy * uiy, dj = dx * ujx + dy * ujy, cc = uix * ujx + uiy * ujy;
+    const double xj = ujx * dy - ujy * dx, xi = uix * dy - uiy * dx, sn = ujx * uiy - ujy * uix;
+    const double tp = dj + ai * cc, tm = dj - ai * cc, pp = xj + ai * sn, pm = xj - ai * sn;
+    const double tpc = std::min(std::max(tp, -aj), aj), tmc = std::min(std::max(tm, -aj), aj);
+    const double rp = pp * pp + (tp - tpc) * (tp - tpc), rm = pm * pm + (tm - tmc) * (tm - tmc);
+    const double sp = aj * cc - di, sm = -aj * cc - di, qp = -aj * sn - xi, qm = aj * sn - xi;
+    const double spc = std::min(std::max(sp, -ai), ai), smc = std::min(std::max(sm, -ai), ai);
+    const double rq = qp * qp + (sp - spc) * (sp - spc), rn = qm * qm + (sm - smc) * (sm - smc);
+    double r2 = rm, gs = -ai, gt = tmc;
+    bool b = rp < r2;
+    r2 = b ? rp : r2, gs = b ? ai : gs, gt = b ? tpc : gt;
+    b = rn < r2;
+    r2 = b ? rn : r2, gs = b ? smc : gs, gt = b ? -aj : gt;
+    b = rq < r2;
+    r2 = b ? rq : r2, gs = b ? spc : gs, gt = b ? aj : gt;
+    const double dij = bd[q];
+    // 0/1 masks as doubles (comparisons feeding selects), so the whole body vectorises
+    const double crossed =
+        ((pp * pm < 0.0 ? 1.0 : 0.0) * (qp * qm < 0.0 ? 1.0 : 0.0)) + (r2 == 0.0 ? 1.0 : 0.0);
+    const double touch = r2 < dij * dij ? 1.0 : 0.0;
+    const double special = crossed + (std::abs(sn) <= kParallelTolerance ? 1.0 : 0.0);
+    const double r = std::sqrt(std::max(r2, 1e-300));
+    const double inv = 1.0 / (dij * r);
+    const double c = touch * ((1.0 - r2 * inv) * inv);
+    const double gx = c * (dx + gs * uix - gt * ujx);
+    const double gy = c * (dy + gs * uiy - gt * ujy);
+    bfx[q] = gx;
+    bfy[q] = gy;
+    bti[q] = gs * (uix * gy - uiy * gx);
+    btj[q] = -gt * (ujx * gy - ujy * gx);
+    bflag[q] = (touch + crossed > 0.0) ? (special > 0.0 ? 2.0 : 1.0) : 0.0;
+  }
 }
 
 // Rods, forces and torques only: the same blocking as disk_forces_blocked. The spine distance
 // (spine_distance, branch-free) and the force are evaluated for a whole block in one loop; a
 // pair with nearly parallel spines (the side-side midpoint rule) or crossed spines is redone
 // by the scalar kernel in the scatter pass, so every number equals pair_force's.
-SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles& p, const Box& box, const NeighborList& nl,
-                                              ForceField& f, ForceTotals& tot) {
-  constexpr int B = 64;
+SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles &p, const Box &box,
+                                              const NeighborList &nl, ForceField &f,
+                                              ForceTotals &tot) {
+  constexpr std::size_t B = 64;
   alignas(64) double bdx[B], bdy[B], buxi[B], buyi[B], buxj[B], buyj[B], bai[B], baj[B], bd[B];
   alignas(64) double bfx[B], bfy[B], bti[B], btj[B];
   alignas(64) double bflag[B]; // 0: no contact, 1: contact, 2: redo with pair_force
-  std::int32_t bi[B], bj[B];
-  // Plain locals: see disk_forces_blocked.
-  const std::int32_t* start = nl.start().data();
-  const std::int32_t* nbr = nl.nbr().data();
-  const double *x = p.x.data(), *y = p.y.data(), *R = p.R.data(), *a = p.a.data();
-  const double *ux = f.ux.data(), *uy = f.uy.data();
+  const std::int32_t *__restrict first = nl.first().data(), *__restrict nbr = nl.nbr().data();
+  const double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict R = p.R.data(),
+                           *__restrict a = p.a.data();
+  const double *__restrict ux = f.ux.data(), *__restrict uy = f.uy.data();
   double *fx = f.fx.data(), *fy = f.fy.data(), *tau = f.tau.data();
-  const std::size_t n = p.size();
+  const std::size_t np = nl.pairs();
   const double L = box.L, inv_L = 1.0 / box.L, gL = box.gamma * box.L;
-  int m = 0;
-  auto flush = [&]() __attribute__((always_inline)) { // inlined: compiled for each clone
-    rod_block(m, L, inv_L, gL, bdx, bdy, buxi, buyi, buxj, buyj, bai, baj, bd, bfx, bfy, bti, btj, bflag);
-    for (int q = 0; q < m; ++q) {
-      if (bflag[q] == 0.0) continue;
-      const std::int32_t i = bi[q], j = bj[q];
+  for (std::size_t k0 = 0; k0 < np; k0 += B) {
+    const std::size_t m = std::min(B, np - k0);
+    const std::int32_t *__restrict I = first + k0, *__restrict J = nbr + k0;
+    for (std::size_t q = 0; q < m; ++q) {
+      const std::int32_t i = I[q], j = J[q];
+      bdx[q] = x[i] - x[j];
+      bdy[q] = y[i] - y[j];
+      buxi[q] = ux[i];
+      buyi[q] = uy[i];
+      buxj[q] = ux[j];
+      buyj[q] = uy[j];
+      bai[q] = a[i];
+      baj[q] = a[j];
+      bd[q] = R[i] + R[j];
+    }
+    rod_block(static_cast<int>(m), L, inv_L, gL, bdx, bdy, buxi, buyi, buxj, buyj, bai, baj, bd,
+              bfx, bfy, bti, btj, bflag);
+    for (std::size_t q = 0; q < m; ++q) {
+      const std::int32_t i = I[q], j = J[q];
       double gx = bfx[q], gy = bfy[q], ti = bti[q], tj = btj[q];
       if (bflag[q] == 2.0) [[unlikely]] {
         const PairForce pf = pair_force({bdx[q], bdy[q]}, {buxi[q], buyi[q]}, bai[q], R[i],
                                         {buxj[q], buyj[q]}, baj[q], R[j], false);
-        if (!pf.contact) continue;
+        if (!pf.contact)
+          continue;
         if (pf.crossed) {
           if (tot.crossed++ == 0) {
             tot.crossed_i = i;
@@ -225,6 +237,7 @@ SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles& p, const Box& box
         }
         gx = pf.fx, gy = pf.fy, ti = pf.tau_i, tj = pf.tau_j;
       }
+      // no branch on bflag == 0: a pair out of contact adds exact zeros
       fx[i] += gx;
       fy[i] += gy;
       tau[i] += ti;
@@ -232,33 +245,15 @@ SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles& p, const Box& box
       fy[j] -= gy;
       tau[j] += tj;
     }
-    m = 0;
-  };
-  for (std::size_t i = 0; i < n; ++i) {
-    const double xi = x[i], yi = y[i], Ri = R[i], ai = a[i], uxi = ux[i], uyi = uy[i];
-    for (std::int32_t k = start[i]; k < start[i + 1]; ++k) {
-      const std::int32_t j = nbr[k];
-      bi[m] = static_cast<std::int32_t>(i);
-      bj[m] = j;
-      bdx[m] = xi - x[j];
-      bdy[m] = yi - y[j];
-      buxi[m] = uxi;
-      buyi[m] = uyi;
-      buxj[m] = ux[j];
-      buyj[m] = uy[j];
-      bai[m] = ai;
-      baj[m] = a[j];
-      bd[m] = Ri + R[j];
-      if (++m == B) flush();
-    }
   }
-  flush();
 }
 
 // Rods, sampled evaluations: forces, torques, stress, energy, contact types and records.
-SHEARJAM_MULTIVERSION void rod_loop(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
-              ForceTotals& tot, std::vector<ContactRecord>* rec) {
-  const auto [start, nbr, x, y, R, a, ux, uy, fx, fy, tau, n, L, inv_L, gL] = loop_view(p, box, nl, f);
+SHEARJAM_MULTIVERSION void rod_loop(const Particles &p, const Box &box, const NeighborList &nl,
+                                    ForceField &f, ForceTotals &tot,
+                                    std::vector<ContactRecord> *rec) {
+  const auto [start, nbr, x, y, R, a, ux, uy, fx, fy, tau, n, L, inv_L, gL] =
+      loop_view(p, box, nl, f);
   double vir[4] = {0, 0, 0, 0}, energy = 0.0;
   std::int64_t by_type[3] = {0, 0, 0};
   for (std::size_t i = 0; i < n; ++i) {
@@ -270,9 +265,11 @@ SHEARJAM_MULTIVERSION void rod_loop(const Particles& p, const Box& box, const Ne
       double dx = xi - x[j], dy = yi - y[j];
       Box::minimum_image(dx, dy, L, inv_L, gL);
       const double reach = ai + a[j] + Ri + R[j];
-      if (dx * dx + dy * dy >= reach * reach) continue;
+      if (dx * dx + dy * dy >= reach * reach)
+        continue;
       const PairForce pf = pair_force({dx, dy}, ui, ai, Ri, {ux[j], uy[j]}, a[j], R[j]);
-      if (!pf.contact) continue;
+      if (!pf.contact)
+        continue;
       if (pf.crossed) {
         if (tot.crossed++ == 0) {
           tot.crossed_i = static_cast<std::int32_t>(i);
@@ -293,34 +290,40 @@ SHEARJAM_MULTIVERSION void rod_loop(const Particles& p, const Box& box, const Ne
       energy += pf.energy;
       ++by_type[static_cast<int>(pf.type)];
       if (rec)
-        rec->push_back({static_cast<std::int32_t>(i), j, pf.type, dx, dy, pf.fx, pf.fy, pf.s,
-                        pf.t});
+        rec->push_back(
+            {static_cast<std::int32_t>(i), j, pf.type, dx, dy, pf.fx, pf.fy, pf.s, pf.t});
     }
     fx[i] += fxi;
     fy[i] += fyi;
     tau[i] += ti;
   }
-  for (int k = 0; k < 4; ++k) tot.virial[k] = vir[k];
+  for (int k = 0; k < 4; ++k)
+    tot.virial[k] = vir[k];
   tot.energy = energy;
-  for (int k = 0; k < 3; ++k) tot.by_type[k] = by_type[k];
+  for (int k = 0; k < 3; ++k)
+    tot.by_type[k] = by_type[k];
   tot.contacts = by_type[0] + by_type[1] + by_type[2];
 }
 
 } // namespace
 
-void spine_directions(const Particles& p, ForceField& f) {
+void spine_directions(const Particles &p, ForceField &f) {
   const std::size_t n = p.size();
   f.disks = true;
-  for (std::size_t i = 0; i < n; ++i) f.disks = f.disks && p.a[i] == 0.0;
-  if (f.disks) return; // disks: orientation enters neither forces nor drag
-  for (std::size_t i = 0; i < n; ++i) ::sincos(p.theta[i], &f.uy[i], &f.ux[i]);
+  for (std::size_t i = 0; i < n; ++i)
+    f.disks = f.disks && p.a[i] == 0.0;
+  if (f.disks)
+    return; // disks: orientation enters neither forces nor drag
+  sin_cos_array(p.theta.data(), f.uy.data(), f.ux.data(), n);
 }
 
-void compute_forces(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
-                    ForceTotals& tot, bool want_totals, std::vector<ContactRecord>* contacts) {
+void compute_forces(const Particles &p, const Box &box, const NeighborList &nl, ForceField &f,
+                    ForceTotals &tot, bool want_totals, std::vector<ContactRecord> *contacts) {
   tot = ForceTotals{};
-  if (contacts) contacts->clear();
-  if (!want_totals) contacts = nullptr;
+  if (contacts)
+    contacts->clear();
+  if (!want_totals)
+    contacts = nullptr;
   std::fill(f.fx.begin(), f.fx.end(), 0.0);
   std::fill(f.fy.begin(), f.fy.end(), 0.0);
   std::fill(f.tau.begin(), f.tau.end(), 0.0);

@@ -8,6 +8,7 @@
 
 #include "shearjam/geometry.hpp"
 #include "shearjam/random.hpp"
+#include "shearjam/trig.hpp"
 
 namespace shearjam {
 
@@ -43,8 +44,9 @@ void place_random(Particles& p, const Box& box, std::uint64_t seed, double min_g
     box.minimum_image(dx, dy);
     const double pair_reach = p.a[i] + p.a[j] + min_gap * (p.R[i] + p.R[j]);
     if (dx * dx + dy * dy >= pair_reach * pair_reach) return false;
-    const Vec2 ui{std::cos(p.theta[i]), std::sin(p.theta[i])};
-    const Vec2 uj{std::cos(p.theta[j]), std::sin(p.theta[j])};
+    Vec2 ui, uj;
+    sin_cos(p.theta[i], ui.y, ui.x);
+    sin_cos(p.theta[j], uj.y, uj.x);
     const SpineGeometry g = spine_distance({dx, dy}, ui, p.a[i], uj, p.a[j]);
     const double gap = min_gap * (p.R[i] + p.R[j]);
     return g.crossed || g.r2 < gap * gap;

@@ -5,10 +5,11 @@
 
 #include "shearjam/geometry.hpp"
 #include "shearjam/multiversion.hpp"
+#include "shearjam/trig.hpp"
 
 namespace shearjam {
 
-double NeighborList::list_range(const Particles& p) const {
+double NeighborList::list_range(const Particles &p) const {
   double amax = 0.0, rmax = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     amax = std::max(amax, p.a[i]);
@@ -17,18 +18,20 @@ double NeighborList::list_range(const Particles& p) const {
   return 2.0 * amax + 2.0 * rmax + skin_;
 }
 
-SHEARJAM_MULTIVERSION bool NeighborList::valid(const Particles& p, double gamma_total) const {
+SHEARJAM_MULTIVERSION bool NeighborList::valid(const Particles &p, double gamma_total) const {
   const double dg = gamma_total - gamma_ref_;
   const double adg = std::abs(dg);
   // Valid when 2 max_i eps_i + |dgamma| (dmax + skin) < skin, i.e. every eps_i below the
   // threshold: counting the particles at or above it is a plain sum, which vectorises (a max
   // reduction does not without -ffinite-math-only).
   const double thresh = 0.5 * (skin_ - adg * (dmax_ + skin_));
-  if (!(thresh > 0.0)) return false;
+  if (!(thresh > 0.0))
+    return false;
   const std::size_t n = p.size();
-  const double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict th = p.theta.data(),
-               *__restrict a = p.a.data(), *__restrict xr = xr_.data(), *__restrict yr = yr_.data(),
-               *__restrict thr = thr_.data();
+  const double *__restrict x = p.x.data(), *__restrict y = p.y.data(),
+                           *__restrict th = p.theta.data(), *__restrict a = p.a.data(),
+                           *__restrict xr = xr_.data(), *__restrict yr = yr_.data(),
+                           *__restrict thr = thr_.data();
   std::int64_t over = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double dx = x[i] - xr[i] - dg * yr[i];
@@ -39,7 +42,7 @@ SHEARJAM_MULTIVERSION bool NeighborList::valid(const Particles& p, double gamma_
   return over == 0;
 }
 
-void NeighborList::on_wrap(std::size_t i, double ny, double nx, const Box& box,
+void NeighborList::on_wrap(std::size_t i, double ny, double nx, const Box &box,
                            double gamma_total) {
   // The particle moved by S = (-ny gamma L - nx L, -ny L). Shift the reference by S mapped back
   // through the affine shear since the build so the non-affine displacement is unchanged.
@@ -48,7 +51,14 @@ void NeighborList::on_wrap(std::size_t i, double ny, double nx, const Box& box,
   xr_[i] += -ny * box.gamma * box.L - nx * box.L + dg * ny * box.L;
 }
 
-void NeighborList::build(const Particles& p, const Box& box, double gamma_total) {
+void NeighborList::fill_first() {
+  first_.resize(nbr_.size());
+  for (std::size_t i = 0; i + 1 < start_.size(); ++i)
+    std::fill(first_.begin() + start_[i], first_.begin() + start_[i + 1],
+              static_cast<std::int32_t>(i));
+}
+
+void NeighborList::build(const Particles &p, const Box &box, double gamma_total) {
   const std::size_t n = p.size();
   built_ = true;
   ++builds_;
@@ -58,12 +68,10 @@ void NeighborList::build(const Particles& p, const Box& box, double gamma_total)
   thr_ = p.theta;
   ux_.resize(n);
   uy_.resize(n);
+  sin_cos_array(p.theta.data(), uy_.data(), ux_.data(), n);
   double rmax = 0.0;
-  for (std::size_t i = 0; i < n; ++i) {
-    ux_[i] = std::cos(p.theta[i]);
-    uy_[i] = std::sin(p.theta[i]);
+  for (std::size_t i = 0; i < n; ++i)
     rmax = std::max(rmax, p.R[i]);
-  }
   dmax_ = 2.0 * rmax;
   const double rc = list_range(p); // centre-centre candidate range
   start_.assign(n + 1, 0);
@@ -73,10 +81,11 @@ void NeighborList::build(const Particles& p, const Box& box, double gamma_total)
     double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
     box.minimum_image(dx, dy);
     const double reach = p.a[i] + p.a[j] + p.R[i] + p.R[j] + skin_;
-    if (dx * dx + dy * dy >= reach * reach) return false;
+    if (dx * dx + dy * dy >= reach * reach)
+      return false;
     const double cut = p.R[i] + p.R[j] + skin_;
-    const SpineGeometry g = spine_distance({dx, dy}, {ux_[i], uy_[i]}, p.a[i], {ux_[j], uy_[j]},
-                                           p.a[j]);
+    const SpineGeometry g =
+        spine_distance({dx, dy}, {ux_[i], uy_[i]}, p.a[i], {ux_[j], uy_[j]}, p.a[j]);
     return g.r2 < cut * cut;
   };
 
@@ -88,9 +97,11 @@ void NeighborList::build(const Particles& p, const Box& box, double gamma_total)
   if (ncx < 3 || ncy < 3) {
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = i + 1; j < n; ++j)
-        if (consider(i, j)) nbr_.push_back(static_cast<std::int32_t>(j));
+        if (consider(i, j))
+          nbr_.push_back(static_cast<std::int32_t>(j));
       start_[i + 1] = static_cast<std::int32_t>(nbr_.size());
     }
+    fill_first();
     return;
   }
   const std::size_t ncell = static_cast<std::size_t>(ncx) * static_cast<std::size_t>(ncy);
@@ -123,6 +134,7 @@ void NeighborList::build(const Particles& p, const Box& box, double gamma_total)
     std::sort(nbr_.begin() + static_cast<std::ptrdiff_t>(first), nbr_.end());
     start_[i + 1] = static_cast<std::int32_t>(nbr_.size());
   }
+  fill_first();
 }
 
 } // namespace shearjam

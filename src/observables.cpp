@@ -4,6 +4,7 @@
 #include <numbers>
 
 #include "shearjam/drag.hpp"
+#include "shearjam/trig.hpp"
 
 namespace shearjam {
 
@@ -18,8 +19,10 @@ void measure(const Particles& p, const Box& box, const ForceTotals& tot, const d
     double m[4];
     drag_moment(omega[i], p.theta[i], rate, p.area[i], p.I[i], p.dI[i], m);
     for (int k = 0; k < 4; ++k) sdis[k] += m[k];
-    c2 += std::cos(2.0 * p.theta[i]);
-    s2 += std::sin(2.0 * p.theta[i]);
+    double s2i, c2i;
+    sin_cos(2.0 * p.theta[i], s2i, c2i);
+    c2 += c2i;
+    s2 += s2i;
     wsum += omega[i];
   }
   for (int k = 0; k < 4; ++k) out.p_dis[k] = -sdis[k] * inv_area;

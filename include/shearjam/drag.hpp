@@ -4,6 +4,8 @@
 // "I" and "dI" the inertia sum and difference per unit area (Eq. 72-73, units length^2).
 #include <cmath>
 
+#include "shearjam/trig.hpp"
+
 namespace shearjam {
 
 // f of Eq. 15 from cos(2 theta) (the pair loop has cos 2theta = ux^2 - uy^2 at hand).
@@ -13,7 +15,9 @@ inline double drag_f_cos2(double cos2theta, double I, double dI) {
 
 // f(theta) of Eq. 15: the isolated-particle angular velocity is -rate * f(theta).
 inline double drag_f(double theta, double I, double dI) {
-  return drag_f_cos2(std::cos(2.0 * theta), I, dI);
+  double s2, c2;
+  sin_cos(2.0 * theta, s2, c2);
+  return drag_f_cos2(c2, I, dI);
 }
 
 // Dissipative force on a particle moving with centre velocity (vx, vy) at height y (Eq. 13).
@@ -34,7 +38,8 @@ inline void drag_moment(double omega, double theta, double rate, double area, do
                         double out[4]) {
   const double kappa = 0.5 * area * I;
   const double e = dI / I;
-  const double s2 = std::sin(2.0 * theta), c2 = std::cos(2.0 * theta);
+  double s2, c2;
+  sin_cos(2.0 * theta, s2, c2);
   out[0] = kappa * (omega + rate) * e * s2;
   out[1] = -kappa * omega * (1.0 + e * c2);
   out[2] = kappa * (omega + rate) * (1.0 - e * c2);

@@ -16,7 +16,7 @@ struct Sample {
   double p_dis[4] = {};    // dissipative stress tensor, Eq. 21-22
   double energy = 0.0;     // elastic energy per particle (k_e)
   double Z = 0.0;          // contacts per particle, side-side counted twice, rattlers included
-  double contacts[3] = {}; // contacts per particle by type: tip-tip, tip-side, side-side
+  double contacts[3] = {}; // 2 x contacts / N by type (tip-tip, tip-side, side-side); sum Z
   double nematic_c = 0.0;  // <cos 2 theta> over particles
   double nematic_s = 0.0;  // <sin 2 theta> over particles
   double rotation_rate = 0.0; // -<d theta/dt> / rate over particles
