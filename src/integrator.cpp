@@ -2,21 +2,24 @@
 
 #include <cmath>
 #include <fmt/format.h>
+#include <limits>
 
 #include "shearjam/drag.hpp"
 #include "shearjam/multiversion.hpp"
 
 namespace shearjam {
 
-SHEARJAM_MULTIVERSION void overdamped_velocities(const Particles& p, const ForceField& f, double rate,
-                                                 double* __restrict vx, double* __restrict vy,
-                                                 double* __restrict w) {
+SHEARJAM_MULTIVERSION void overdamped_velocities(const Particles &p, const ForceField &f,
+                                                 double rate, double *__restrict vx,
+                                                 double *__restrict vy, double *__restrict w) {
   // Raw, non-aliasing pointers: through the vectors' members every store to vx could change
   // them, which keeps the loop from vectorising.
   const std::size_t n = p.size();
-  const double *__restrict y = p.y.data(), *__restrict area = p.area.data(), *__restrict I = p.I.data(),
-               *__restrict dI = p.dI.data(), *__restrict fx = f.fx.data(), *__restrict fy = f.fy.data(),
-               *__restrict tau = f.tau.data(), *__restrict ux = f.ux.data(), *__restrict uy = f.uy.data();
+  const double *__restrict y = p.y.data(), *__restrict area = p.area.data(),
+                           *__restrict I = p.I.data(), *__restrict dI = p.dI.data(),
+                           *__restrict fx = f.fx.data(), *__restrict fy = f.fy.data(),
+                           *__restrict tau = f.tau.data(), *__restrict ux = f.ux.data(),
+                           *__restrict uy = f.uy.data();
   const double disks = f.disks ? 0.0 : 1.0;
   for (std::size_t i = 0; i < n; ++i) {
     const double inv_a = 1.0 / area[i];
@@ -31,19 +34,20 @@ SHEARJAM_MULTIVERSION void overdamped_velocities(const Particles& p, const Force
 
 Heun::Heun(double dt, double rate, std::size_t n) : dt_(dt), rate_(rate) {
   f_.resize(n);
-  for (auto* v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_, &vx2_, &vy2_, &w2_}) v->assign(n, 0.0);
+  for (auto *v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_, &vx2_, &vy2_, &w2_})
+    v->assign(n, 0.0);
 }
 
 void Heun::check_crossed(std::int64_t n) const {
-  if (tot_.crossed == 0) return;
+  if (tot_.crossed == 0)
+    return;
   throw BlowUp(fmt::format("spines of particles {} and {} crossed (overlap too large) at step {}, "
                            "strain {:.6f}",
                            tot_.crossed_i, tot_.crossed_j, n, strain_at(n)),
                n, strain_at(n));
 }
 
-void Heun::first_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n,
-                       Sample* sample) {
+void Heun::first_stage(Particles &p, Box &box, NeighborList &nl, std::int64_t n, Sample *sample) {
   const double g = box_strain_at(n);
   box.gamma = lees_edwards_offset(g);
   nl.update(p, box, g);
@@ -56,51 +60,78 @@ void Heun::first_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n,
   }
 }
 
-void Heun::sample_only(Particles& p, Box& box, NeighborList& nl, std::int64_t n,
-                       Sample& sample) {
+void Heun::sample_only(Particles &p, Box &box, NeighborList &nl, std::int64_t n, Sample &sample) {
   first_stage(p, box, nl, n, &sample);
 }
 
-SHEARJAM_MULTIVERSION void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample) {
+namespace {
+
+// The per-particle loops of a Heun step, one coordinate at a time: free functions with raw
+// non-aliasing pointers and counts instead of branches, so each one vectorises. (Written
+// inside Heun::step the same loops stayed scalar in its x86-64-v3 clone.)
+
+// Predictor: q0 = q, q += dt v.
+SHEARJAM_MULTIVERSION void predict(std::size_t n, double dt, double *__restrict q,
+                                   double *__restrict q0, const double *__restrict v) {
+  for (std::size_t i = 0; i < n; ++i) {
+    q0[i] = q[i];
+    q[i] += dt * v[i];
+  }
+}
+
+// Corrector: q = q0 + h (v1 + v2), h = dt/2. Returns how many results are not finite.
+SHEARJAM_MULTIVERSION std::size_t correct(std::size_t n, double h, double *__restrict q,
+                                          const double *__restrict q0, const double *__restrict v1,
+                                          const double *__restrict v2) {
+  constexpr double kMax = std::numeric_limits<double>::max();
+  std::size_t nonfinite = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    q[i] = q0[i] + h * (v1[i] + v2[i]);
+    nonfinite += !(std::abs(q[i]) <= kMax);
+  }
+  return nonfinite;
+}
+
+// How many particles are outside the primary cell [0, L)^2.
+SHEARJAM_MULTIVERSION std::size_t count_outside(std::size_t n, double L, const double *__restrict x,
+                                                const double *__restrict y) {
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    out += (y[i] < 0.0) | (y[i] >= L) | (x[i] < 0.0) | (x[i] >= L);
+  return out;
+}
+
+} // namespace
+
+void Heun::step(Particles &p, Box &box, NeighborList &nl, std::int64_t n, Sample *sample) {
   const std::size_t np = p.size();
   first_stage(p, box, nl, n, sample);
-  // predictor (raw non-aliasing pointers, so the loop vectorises)
-  {
-    double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict th = p.theta.data();
-    double *__restrict x0 = x0_.data(), *__restrict y0 = y0_.data(), *__restrict th0 = th0_.data();
-    const double *__restrict vx = vx1_.data(), *__restrict vy = vy1_.data(), *__restrict w = w1_.data();
-    const double dt = dt_;
-    for (std::size_t i = 0; i < np; ++i) {
-      x0[i] = x[i];
-      y0[i] = y[i];
-      th0[i] = th[i];
-      x[i] += dt * vx[i];
-      y[i] += dt * vy[i];
-      th[i] += dt * w[i];
-    }
-  }
+  predict(np, dt_, p.x.data(), x0_.data(), vx1_.data());
+  predict(np, dt_, p.y.data(), y0_.data(), vy1_.data());
+  predict(np, dt_, p.theta.data(), th0_.data(), w1_.data());
   const double g1 = box_strain_at(n + 1);
   box.gamma = lees_edwards_offset(g1);
   nl.update(p, box, g1);
   compute_forces(p, box, nl, f_, tot_, false);
   check_crossed(n);
   overdamped_velocities(p, f_, rate_, vx2_.data(), vy2_.data(), w2_.data());
-  // corrector, then wrap into the primary cell
   const double h = 0.5 * dt_, L = box.L;
-  bool finite = true;
-  for (std::size_t i = 0; i < np; ++i) {
-    double x = x0_[i] + h * (vx1_[i] + vx2_[i]);
-    double y = y0_[i] + h * (vy1_[i] + vy2_[i]);
-    p.theta[i] = th0_[i] + h * (w1_[i] + w2_[i]);
-    finite = finite && std::isfinite(x) && std::isfinite(y) && std::isfinite(p.theta[i]);
-    if (y < 0.0 || y >= L || x < 0.0 || x >= L) {
-      const Box::Shift sh = box.wrap(x, y);
-      nl.on_wrap(i, sh.ny, sh.nx, box, g1);
+  std::size_t nonfinite = correct(np, h, p.x.data(), x0_.data(), vx1_.data(), vx2_.data());
+  nonfinite += correct(np, h, p.y.data(), y0_.data(), vy1_.data(), vy2_.data());
+  nonfinite += correct(np, h, p.theta.data(), th0_.data(), w1_.data(), w2_.data());
+  // wrap the (rare) particles that left the primary cell
+  if (count_outside(np, L, p.x.data(), p.y.data()) > 0) {
+    for (std::size_t i = 0; i < np; ++i) {
+      double x = p.x[i], y = p.y[i];
+      if (y < 0.0 || y >= L || x < 0.0 || x >= L) {
+        const Box::Shift sh = box.wrap(x, y);
+        nl.on_wrap(i, sh.ny, sh.nx, box, g1);
+        p.x[i] = x;
+        p.y[i] = y;
+      }
     }
-    p.x[i] = x;
-    p.y[i] = y;
   }
-  if (!finite)
+  if (nonfinite > 0)
     throw BlowUp(fmt::format("non-finite position or angle after step {}, strain {:.6f}", n,
                              strain_at(n + 1)),
                  n, strain_at(n + 1));
