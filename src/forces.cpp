@@ -20,7 +20,7 @@ struct LoopView {
   std::size_t n;
   double L, inv_L, gL;
 };
-LoopView loop_view(const Particles &p, const Box &box, const NeighborList &nl, ForceField &f) {
+LoopView loop_view(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f) {
   return {nl.start().data(), nl.nbr().data(), p.x.data(),  p.y.data(),  p.R.data(),
           p.a.data(),        f.ux.data(),     f.uy.data(), f.fx.data(), f.fy.data(),
           f.tau.data(),      p.size(),        box.L,       1.0 / box.L, box.gamma * box.L};
@@ -32,19 +32,19 @@ LoopView loop_view(const Particles &p, const Box &box, const NeighborList &nl, F
 // the compiler vectorises (4 pairs per instruction in the x86-64-v3 clone, the loads of x[j]
 // assembled lane by lane; IEEE arithmetic per lane, so the numbers are those of the scalar
 // code); a second loop scatters the forces to the two particles in pair order.
-SHEARJAM_MULTIVERSION void disk_forces_blocked(const Particles &p, const Box &box,
-                                               const NeighborList &nl, ForceField &f,
-                                               ForceTotals &tot) {
+SHEARJAM_MULTIVERSION void disk_forces_blocked(const Particles& p, const Box& box,
+                                               const NeighborList& nl, ForceField& f,
+                                               ForceTotals& tot) {
   constexpr std::size_t B = 64;
   alignas(64) double bgx[B], bgy[B];
-  const std::int32_t *__restrict first = nl.first().data(), *__restrict nbr = nl.nbr().data();
-  const double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict R = p.R.data();
+  const std::int32_t* __restrict first = nl.first().data(), * __restrict nbr = nl.nbr().data();
+  const double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict R = p.R.data();
   double *fx = f.fx.data(), *fy = f.fy.data();
   const std::size_t np = nl.pairs();
   const double L = box.L, inv_L = 1.0 / box.L, gL = box.gamma * box.L;
   for (std::size_t k0 = 0; k0 < np; k0 += B) {
     const std::size_t m = std::min(B, np - k0);
-    const std::int32_t *__restrict I = first + k0, *__restrict J = nbr + k0;
+    const std::int32_t* __restrict I = first + k0, * __restrict J = nbr + k0;
     std::int64_t coincident = 0;
     for (std::size_t q = 0; q < m; ++q) {
       const std::int32_t i = I[q], j = J[q];
@@ -81,9 +81,9 @@ SHEARJAM_MULTIVERSION void disk_forces_blocked(const Particles &p, const Box &bo
 
 // Disks, sampled evaluations: forces plus stress, energy, contact counts and records. The
 // spine distance is the centre distance; contacts are all tip-tip.
-SHEARJAM_MULTIVERSION void disk_loop(const Particles &p, const Box &box, const NeighborList &nl,
-                                     ForceField &f, ForceTotals &tot,
-                                     std::vector<ContactRecord> *rec) {
+SHEARJAM_MULTIVERSION void disk_loop(const Particles& p, const Box& box, const NeighborList& nl,
+                                     ForceField& f, ForceTotals& tot,
+                                     std::vector<ContactRecord>* rec) {
   const auto [start, nbr, x, y, R, a, ux, uy, fx, fy, tau, n, L, inv_L, gL] =
       loop_view(p, box, nl, f);
   double vir[4] = {0, 0, 0, 0}, energy = 0.0;
@@ -136,12 +136,12 @@ SHEARJAM_MULTIVERSION void disk_loop(const Particles &p, const Box &box, const N
 
 // The vectorisable part of rod_forces_blocked for one block (inlined into each clone).
 __attribute__((always_inline)) inline void
-rod_block(int m, double L, double inv_L, double gL, double *__restrict bdx, double *__restrict bdy,
-          const double *__restrict buxi, const double *__restrict buyi,
-          const double *__restrict buxj, const double *__restrict buyj,
-          const double *__restrict bai, const double *__restrict baj, const double *__restrict bd,
-          double *__restrict bfx, double *__restrict bfy, double *__restrict bti,
-          double *__restrict btj, double *__restrict bflag) {
+rod_block(int m, double L, double inv_L, double gL, double* __restrict bdx, double* __restrict bdy,
+          const double* __restrict buxi, const double* __restrict buyi,
+          const double* __restrict buxj, const double* __restrict buyj,
+          const double* __restrict bai, const double* __restrict baj, const double* __restrict bd,
+          double* __restrict bfx, double* __restrict bfy, double* __restrict bti,
+          double* __restrict btj, double* __restrict bflag) {
   for (int q = 0; q < m; ++q) {
     double dx = bdx[q], dy = bdy[q];
     Box::minimum_image(dx, dy, L, inv_L, gL);
@@ -189,23 +189,22 @@ rod_block(int m, double L, double inv_L, double gL, double *__restrict bdx, doub
 // (spine_distance, branch-free) and the force are evaluated for a whole block in one loop; a
 // pair with nearly parallel spines (the side-side midpoint rule) or crossed spines is redone
 // by the scalar kernel in the scatter pass, so every number equals pair_force's.
-SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles &p, const Box &box,
-                                              const NeighborList &nl, ForceField &f,
-                                              ForceTotals &tot) {
+SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles& p, const Box& box,
+                                              const NeighborList& nl, ForceField& f,
+                                              ForceTotals& tot) {
   constexpr std::size_t B = 64;
   alignas(64) double bdx[B], bdy[B], buxi[B], buyi[B], buxj[B], buyj[B], bai[B], baj[B], bd[B];
   alignas(64) double bfx[B], bfy[B], bti[B], btj[B];
   alignas(64) double bflag[B]; // 0: no contact, 1: contact, 2: redo with pair_force
-  const std::int32_t *__restrict first = nl.first().data(), *__restrict nbr = nl.nbr().data();
-  const double *__restrict x = p.x.data(), *__restrict y = p.y.data(), *__restrict R = p.R.data(),
-                           *__restrict a = p.a.data();
-  const double *__restrict ux = f.ux.data(), *__restrict uy = f.uy.data();
+  const std::int32_t* __restrict first = nl.first().data(), * __restrict nbr = nl.nbr().data();
+  const double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict R = p.R.data(), * __restrict a = p.a.data();
+  const double* __restrict ux = f.ux.data(), * __restrict uy = f.uy.data();
   double *fx = f.fx.data(), *fy = f.fy.data(), *tau = f.tau.data();
   const std::size_t np = nl.pairs();
   const double L = box.L, inv_L = 1.0 / box.L, gL = box.gamma * box.L;
   for (std::size_t k0 = 0; k0 < np; k0 += B) {
     const std::size_t m = std::min(B, np - k0);
-    const std::int32_t *__restrict I = first + k0, *__restrict J = nbr + k0;
+    const std::int32_t* __restrict I = first + k0, * __restrict J = nbr + k0;
     for (std::size_t q = 0; q < m; ++q) {
       const std::int32_t i = I[q], j = J[q];
       bdx[q] = x[i] - x[j];
@@ -249,9 +248,9 @@ SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles &p, const Box &box
 }
 
 // Rods, sampled evaluations: forces, torques, stress, energy, contact types and records.
-SHEARJAM_MULTIVERSION void rod_loop(const Particles &p, const Box &box, const NeighborList &nl,
-                                    ForceField &f, ForceTotals &tot,
-                                    std::vector<ContactRecord> *rec) {
+SHEARJAM_MULTIVERSION void rod_loop(const Particles& p, const Box& box, const NeighborList& nl,
+                                    ForceField& f, ForceTotals& tot,
+                                    std::vector<ContactRecord>* rec) {
   const auto [start, nbr, x, y, R, a, ux, uy, fx, fy, tau, n, L, inv_L, gL] =
       loop_view(p, box, nl, f);
   double vir[4] = {0, 0, 0, 0}, energy = 0.0;
@@ -307,18 +306,20 @@ SHEARJAM_MULTIVERSION void rod_loop(const Particles &p, const Box &box, const Ne
 
 } // namespace
 
-void spine_directions(const Particles &p, ForceField &f) {
+void spine_directions(const Particles& p, ForceField& f) {
   const std::size_t n = p.size();
-  f.disks = true;
+  const double* __restrict a = p.a.data();
+  std::size_t rods = 0; // a count, not a short-circuit chain, so the loop vectorises
   for (std::size_t i = 0; i < n; ++i)
-    f.disks = f.disks && p.a[i] == 0.0;
+    rods += a[i] != 0.0;
+  f.disks = rods == 0;
   if (f.disks)
     return; // disks: orientation enters neither forces nor drag
   sin_cos_array(p.theta.data(), f.uy.data(), f.ux.data(), n);
 }
 
-void compute_forces(const Particles &p, const Box &box, const NeighborList &nl, ForceField &f,
-                    ForceTotals &tot, bool want_totals, std::vector<ContactRecord> *contacts) {
+void compute_forces(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
+                    ForceTotals& tot, bool want_totals, std::vector<ContactRecord>* contacts) {
   tot = ForceTotals{};
   if (contacts)
     contacts->clear();

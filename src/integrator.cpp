@@ -9,32 +9,41 @@
 
 namespace shearjam {
 
-SHEARJAM_MULTIVERSION void overdamped_velocities(const Particles &p, const ForceField &f,
-                                                 double rate, double *__restrict vx,
-                                                 double *__restrict vy, double *__restrict w) {
+Mobility::Mobility(const Particles& p) : inv_area(p.size()), e(p.size()) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    inv_area[i] = 1.0 / p.area[i];
+    e[i] = p.dI[i] / p.I[i];
+  }
+}
+
+SHEARJAM_MULTIVERSION void overdamped_velocities(const Particles& p, const Mobility& m,
+                                                 const ForceField& f, double rate,
+                                                 double* __restrict vx, double* __restrict vy,
+                                                 double* __restrict w) {
   // Raw, non-aliasing pointers: through the vectors' members every store to vx could change
   // them, which keeps the loop from vectorising.
   const std::size_t n = p.size();
-  const double *__restrict y = p.y.data(), *__restrict area = p.area.data(),
-                           *__restrict I = p.I.data(), *__restrict dI = p.dI.data(),
-                           *__restrict fx = f.fx.data(), *__restrict fy = f.fy.data(),
-                           *__restrict tau = f.tau.data(), *__restrict ux = f.ux.data(),
-                           *__restrict uy = f.uy.data();
+  const double *__restrict y = p.y.data(), *__restrict I = p.I.data(),
+               *__restrict inv_area = m.inv_area.data(), *__restrict e = m.e.data(),
+               *__restrict fx = f.fx.data(), *__restrict fy = f.fy.data(),
+               *__restrict tau = f.tau.data(), *__restrict ux = f.ux.data(),
+               *__restrict uy = f.uy.data();
   const double disks = f.disks ? 0.0 : 1.0;
   for (std::size_t i = 0; i < n; ++i) {
-    const double inv_a = 1.0 / area[i];
+    const double inv_a = inv_area[i];
     vx[i] = rate * y[i] + fx[i] * inv_a;
     vy[i] = fy[i] * inv_a;
     // f(theta) of Eq. 15 with cos 2theta = ux^2 - uy^2 from the pair loop's spine directions
     // (unset for disks, whose f is 1/2).
     const double c2 = disks * (ux[i] * ux[i] - uy[i] * uy[i]);
-    w[i] = -rate * drag_f_cos2(c2, I[i], dI[i]) + tau[i] * inv_a / I[i];
+    w[i] = -rate * drag_f_e(c2, e[i]) + tau[i] * inv_a / I[i];
   }
 }
 
-Heun::Heun(double dt, double rate, std::size_t n) : dt_(dt), rate_(rate) {
+Heun::Heun(double dt, double rate, const Particles& p) : dt_(dt), rate_(rate), mob_(p) {
+  const std::size_t n = p.size();
   f_.resize(n);
-  for (auto *v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_, &vx2_, &vy2_, &w2_})
+  for (auto* v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_, &vx2_, &vy2_, &w2_})
     v->assign(n, 0.0);
 }
 
@@ -47,20 +56,22 @@ void Heun::check_crossed(std::int64_t n) const {
                n, strain_at(n));
 }
 
-void Heun::first_stage(Particles &p, Box &box, NeighborList &nl, std::int64_t n, Sample *sample) {
+void Heun::first_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample) {
+  if (p.size() != mob_.inv_area.size())
+    throw std::invalid_argument("Heun: particles differ from those it was built for");
   const double g = box_strain_at(n);
   box.gamma = lees_edwards_offset(g);
   nl.update(p, box, g);
   compute_forces(p, box, nl, f_, tot_, sample != nullptr, sample ? &rec_ : nullptr);
   check_crossed(n);
-  overdamped_velocities(p, f_, rate_, vx1_.data(), vy1_.data(), w1_.data());
+  overdamped_velocities(p, mob_, f_, rate_, vx1_.data(), vy1_.data(), w1_.data());
   if (sample) {
     measure(p, box, tot_, w1_.data(), rate_, strain_at(n), *sample);
     measure_contacts(p, rec_, bins_, *sample, hist_);
   }
 }
 
-void Heun::sample_only(Particles &p, Box &box, NeighborList &nl, std::int64_t n, Sample &sample) {
+void Heun::sample_only(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample& sample) {
   first_stage(p, box, nl, n, &sample);
 }
 
@@ -71,8 +82,8 @@ namespace {
 // inside Heun::step the same loops stayed scalar in its x86-64-v3 clone.)
 
 // Predictor: q0 = q, q += dt v.
-SHEARJAM_MULTIVERSION void predict(std::size_t n, double dt, double *__restrict q,
-                                   double *__restrict q0, const double *__restrict v) {
+SHEARJAM_MULTIVERSION void predict(std::size_t n, double dt, double* __restrict q,
+                                   double* __restrict q0, const double* __restrict v) {
   for (std::size_t i = 0; i < n; ++i) {
     q0[i] = q[i];
     q[i] += dt * v[i];
@@ -80,9 +91,9 @@ SHEARJAM_MULTIVERSION void predict(std::size_t n, double dt, double *__restrict 
 }
 
 // Corrector: q = q0 + h (v1 + v2), h = dt/2. Returns how many results are not finite.
-SHEARJAM_MULTIVERSION std::size_t correct(std::size_t n, double h, double *__restrict q,
-                                          const double *__restrict q0, const double *__restrict v1,
-                                          const double *__restrict v2) {
+SHEARJAM_MULTIVERSION std::size_t correct(std::size_t n, double h, double* __restrict q,
+                                          const double* __restrict q0, const double* __restrict v1,
+                                          const double* __restrict v2) {
   constexpr double kMax = std::numeric_limits<double>::max();
   std::size_t nonfinite = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -93,8 +104,8 @@ SHEARJAM_MULTIVERSION std::size_t correct(std::size_t n, double h, double *__res
 }
 
 // How many particles are outside the primary cell [0, L)^2.
-SHEARJAM_MULTIVERSION std::size_t count_outside(std::size_t n, double L, const double *__restrict x,
-                                                const double *__restrict y) {
+SHEARJAM_MULTIVERSION std::size_t count_outside(std::size_t n, double L, const double* __restrict x,
+                                                const double* __restrict y) {
   std::size_t out = 0;
   for (std::size_t i = 0; i < n; ++i)
     out += (y[i] < 0.0) | (y[i] >= L) | (x[i] < 0.0) | (x[i] >= L);
@@ -103,7 +114,7 @@ SHEARJAM_MULTIVERSION std::size_t count_outside(std::size_t n, double L, const d
 
 } // namespace
 
-void Heun::step(Particles &p, Box &box, NeighborList &nl, std::int64_t n, Sample *sample) {
+void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample) {
   const std::size_t np = p.size();
   first_stage(p, box, nl, n, sample);
   predict(np, dt_, p.x.data(), x0_.data(), vx1_.data());
@@ -114,7 +125,7 @@ void Heun::step(Particles &p, Box &box, NeighborList &nl, std::int64_t n, Sample
   nl.update(p, box, g1);
   compute_forces(p, box, nl, f_, tot_, false);
   check_crossed(n);
-  overdamped_velocities(p, f_, rate_, vx2_.data(), vy2_.data(), w2_.data());
+  overdamped_velocities(p, mob_, f_, rate_, vx2_.data(), vy2_.data(), w2_.data());
   const double h = 0.5 * dt_, L = box.L;
   std::size_t nonfinite = correct(np, h, p.x.data(), x0_.data(), vx1_.data(), vx2_.data());
   nonfinite += correct(np, h, p.y.data(), y0_.data(), vy1_.data(), vy2_.data());

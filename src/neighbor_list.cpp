@@ -9,7 +9,7 @@
 
 namespace shearjam {
 
-double NeighborList::list_range(const Particles &p) const {
+double NeighborList::list_range(const Particles& p) const {
   double amax = 0.0, rmax = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     amax = std::max(amax, p.a[i]);
@@ -18,7 +18,7 @@ double NeighborList::list_range(const Particles &p) const {
   return 2.0 * amax + 2.0 * rmax + skin_;
 }
 
-SHEARJAM_MULTIVERSION bool NeighborList::valid(const Particles &p, double gamma_total) const {
+SHEARJAM_MULTIVERSION bool NeighborList::valid(const Particles& p, double gamma_total) const {
   const double dg = gamma_total - gamma_ref_;
   const double adg = std::abs(dg);
   // Valid when 2 max_i eps_i + |dgamma| (dmax + skin) < skin, i.e. every eps_i below the
@@ -28,10 +28,7 @@ SHEARJAM_MULTIVERSION bool NeighborList::valid(const Particles &p, double gamma_
   if (!(thresh > 0.0))
     return false;
   const std::size_t n = p.size();
-  const double *__restrict x = p.x.data(), *__restrict y = p.y.data(),
-                           *__restrict th = p.theta.data(), *__restrict a = p.a.data(),
-                           *__restrict xr = xr_.data(), *__restrict yr = yr_.data(),
-                           *__restrict thr = thr_.data();
+  const double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict th = p.theta.data(), * __restrict a = p.a.data(), * __restrict xr = xr_.data(), * __restrict yr = yr_.data(), * __restrict thr = thr_.data();
   std::int64_t over = 0;
   for (std::size_t i = 0; i < n; ++i) {
     const double dx = x[i] - xr[i] - dg * yr[i];
@@ -42,7 +39,7 @@ SHEARJAM_MULTIVERSION bool NeighborList::valid(const Particles &p, double gamma_
   return over == 0;
 }
 
-void NeighborList::on_wrap(std::size_t i, double ny, double nx, const Box &box,
+void NeighborList::on_wrap(std::size_t i, double ny, double nx, const Box& box,
                            double gamma_total) {
   // The particle moved by S = (-ny gamma L - nx L, -ny L). Shift the reference by S mapped back
   // through the affine shear since the build so the non-affine displacement is unchanged.
@@ -58,7 +55,7 @@ void NeighborList::fill_first() {
               static_cast<std::int32_t>(i));
 }
 
-void NeighborList::build(const Particles &p, const Box &box, double gamma_total) {
+void NeighborList::build(const Particles& p, const Box& box, double gamma_total) {
   const std::size_t n = p.size();
   built_ = true;
   ++builds_;

@@ -76,7 +76,7 @@ System::System(const Config& c, double skin)
       particles(make_bidisperse(static_cast<std::size_t>(c.system.N), c.system.alpha,
                                 c.system.radius_ratio)),
       nlist(skin > 0 ? skin : default_skin(c.system.alpha)),
-      heun(c.integrator.dt, c.shear.rate, static_cast<std::size_t>(c.system.N)) {
+      heun(c.integrator.dt, c.shear.rate, particles) {
   box.L = box_length_for(particles, c.system.phi);
   box.gamma = 0.0;
   heun.enable_contact_analysis(c.system.alpha);
@@ -89,7 +89,7 @@ System::System(const Config& c, double skin)
 
 System::System(const Config& c, const RunState& s, double skin)
     : config(c), particles(s.particles), nlist(skin > 0 ? skin : default_skin(c.system.alpha)),
-      heun(c.integrator.dt, c.shear.rate, static_cast<std::size_t>(c.system.N)), step(s.step) {
+      heun(c.integrator.dt, c.shear.rate, particles), step(s.step) {
   if (particles.size() != static_cast<std::size_t>(c.system.N))
     throw CheckpointError("checkpoint: particle count differs from system.N");
   box.L = s.L;

@@ -8,9 +8,14 @@
 
 namespace shearjam {
 
+// f of Eq. 15 from cos(2 theta) and e = dI/I (0 <= e < 1): 0.5 (1 - e cos 2theta).
+inline double drag_f_e(double cos2theta, double e) {
+  return 0.5 * (1.0 - e * cos2theta);
+}
+
 // f of Eq. 15 from cos(2 theta) (the pair loop has cos 2theta = ux^2 - uy^2 at hand).
 inline double drag_f_cos2(double cos2theta, double I, double dI) {
-  return 0.5 * (1.0 - (dI / I) * cos2theta);
+  return drag_f_e(cos2theta, dI / I);
 }
 
 // f(theta) of Eq. 15: the isolated-particle angular velocity is -rate * f(theta).

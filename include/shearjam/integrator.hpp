@@ -34,14 +34,23 @@ class BlowUp : public RunStopped {
   using RunStopped::RunStopped;
 };
 
+// Per-particle constants of the velocity update, derived once from the particles' shapes:
+// 1/A_i (units (2R_s)^-2) and e_i = dI_i/I_i (dimensionless), each the same bits as the
+// division done at every step would give.
+struct Mobility {
+  std::vector<double> inv_area, e;
+  explicit Mobility(const Particles& p);
+};
+
 // Velocities of Eq. 18-19 from the elastic forces: v = rate y x + F/A_i,
-// omega = -rate f(theta) + tau/(I_i A_i) (k_d = 1).
-void overdamped_velocities(const Particles& p, const ForceField& f, double rate, double* vx,
-                           double* vy, double* w);
+// omega = -rate f(theta) + tau/(I_i A_i) (k_d = 1). m must be Mobility(p).
+void overdamped_velocities(const Particles& p, const Mobility& m, const ForceField& f, double rate,
+                           double* vx, double* vy, double* w);
 
 class Heun {
 public:
-  Heun(double dt, double rate, std::size_t n);
+  // dt > 0 and rate (units of t0) for these particles, whose shapes stay fixed.
+  Heun(double dt, double rate, const Particles& p);
 
   // Advances from step n to n + 1. If sample is non-null it is filled with the observables of
   // the configuration at step n (before the step). Throws BlowUp.
@@ -78,6 +87,7 @@ private:
   AngleBins bins_{0.0};
   std::vector<ContactRecord> rec_;
   std::vector<double> hist_;
+  Mobility mob_;
   ForceField f_;
   ForceTotals tot_;
   std::vector<double> x0_, y0_, th0_, vx1_, vy1_, w1_, vx2_, vy2_, w2_;

@@ -23,18 +23,18 @@ public:
 
   // True when the list, built at total strain gamma_ref, is still valid for the current state
   // at total strain gamma_total. O(N), no allocation.
-  bool valid(const Particles &p, double gamma_total) const;
+  bool valid(const Particles& p, double gamma_total) const;
 
   // Rebuilds the list for the current state (O(N) with cells, O(N^2) only for boxes too small
   // for 3 cells per side). The box must be at its current Lees-Edwards offset.
-  void build(const Particles &p, const Box &box, double gamma_total);
+  void build(const Particles& p, const Box& box, double gamma_total);
 
   // Shift the stored reference position of particle i by the same lattice vector the caller
   // applied to the particle when wrapping it into the box (ny rows in y, nx periods in x).
-  void on_wrap(std::size_t i, double ny, double nx, const Box &box, double gamma_total);
+  void on_wrap(std::size_t i, double ny, double nx, const Box& box, double gamma_total);
 
   // Ensures validity, rebuilding if needed; returns true if it rebuilt.
-  bool update(const Particles &p, const Box &box, double gamma_total) {
+  bool update(const Particles& p, const Box& box, double gamma_total) {
     if (built_ && valid(p, gamma_total))
       return false;
     build(p, box, gamma_total);
@@ -42,15 +42,15 @@ public:
   }
 
   // CSR half list: neighbours of i are nbr()[start()[i] .. start()[i+1]), all j > i.
-  const std::vector<std::int32_t> &start() const { return start_; }
-  const std::vector<std::int32_t> &nbr() const { return nbr_; }
+  const std::vector<std::int32_t>& start() const { return start_; }
+  const std::vector<std::int32_t>& nbr() const { return nbr_; }
   // The same pairs as a flat list: pair k is (first()[k], nbr()[k]), in the CSR order.
-  const std::vector<std::int32_t> &first() const { return first_; }
+  const std::vector<std::int32_t>& first() const { return first_; }
   std::size_t pairs() const { return nbr_.size(); }
   std::uint64_t builds() const { return builds_; }
   double skin() const { return skin_; }
   // Largest centre-centre distance at which two particles can be listed.
-  double list_range(const Particles &p) const;
+  double list_range(const Particles& p) const;
   void invalidate() { built_ = false; }
 
   // Everything that decides future rebuilds and the pair order, for exact checkpoints.

@@ -14,7 +14,7 @@ inline constexpr double kTrigReductionLimit = 1.0e6;
 
 // s = sin x, c = cos x for |x| <= kTrigReductionLimit, within 1.2 ulp of the exact values
 // (tests/unit/test_trig.cpp against long double). Branch-free, so loops over it vectorise.
-inline void sin_cos(double x, double &s, double &c) {
+inline void sin_cos(double x, double& s, double& c) {
   // x = k pi/2 + r, |r| <= pi/4: k rounded to nearest with the 1.5 2^52 trick (baseline x86-64
   // has no rounding instruction); pi/2 = P1 + P2 + P3, P1 and P2 of 33 bits so k P1, k P2 are
   // exact for |k| < 2^20, and r carried as r + dr.
@@ -51,6 +51,6 @@ inline void sin_cos(double x, double &s, double &c) {
 
 // s[i] = sin th[i], c[i] = cos th[i] for n angles (vectorised; libm beyond the reduction
 // limit and for non-finite angles).
-void sin_cos_array(const double *th, double *s, double *c, std::size_t n);
+void sin_cos_array(const double* th, double* s, double* c, std::size_t n);
 
 } // namespace shearjam

@@ -70,7 +70,7 @@ TEST(Trig, NearMultiplesOfHalfPi) {
 TEST(Trig, ArrayEqualsScalarBitForBit) {
   Rng rng(5);
   std::vector<double> th(1003), s(th.size()), c(th.size());
-  for (auto &t : th)
+  for (auto& t : th)
     t = 200.0 * (rng.uniform() - 0.5);
   th[7] = 3.0e6;
   th[8] = -kTrigReductionLimit * 1.5;

@@ -14,7 +14,7 @@ namespace {
 std::vector<double> state_after(const System& start, double dt, double time) {
   System s = start;
   s.config.integrator.dt = dt;
-  s.heun = Heun(dt, s.config.shear.rate, s.particles.size());
+  s.heun = Heun(dt, s.config.shear.rate, s.particles);
   // Continue from the same strain (the Lees-Edwards offset must not jump under the particles).
   s.step = std::llround(start.strain() / (s.config.shear.rate * dt));
   s.nlist.invalidate();
@@ -85,7 +85,7 @@ TEST_P(HeunOrder, GlobalError) {
   if (alpha == 0.0) {
     // The window must not open or close contacts (checked on the reference end state).
     System end = s0;
-    end.heun = Heun(ref_dt, end.config.shear.rate, end.particles.size());
+    end.heun = Heun(ref_dt, end.config.shear.rate, end.particles);
     end.step = std::llround(s0.strain() / (end.config.shear.rate * ref_dt));
     end.nlist.invalidate();
     for (long k = 0; k < std::lround(T / ref_dt); ++k) end.advance(nullptr);
