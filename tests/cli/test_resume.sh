@@ -29,18 +29,26 @@ T=$(awk -v a="$t0" -v b="$(date +%s.%N)" 'BEGIN { print b - a }')
 mul() { awk -v a="$1" -v b="$2" 'BEGIN { printf "%.3f", a * b }'; }
 $py "$here/check_gsd.py" ref 128 2.0 1.4 1e-3 0.02 0.25 2.0 || fail "gsd read-back"
 
-# Interrupt after a fraction of the reference wall time, resume until done, compare.
+# Interrupt after a fraction of the reference wall time, resume until done, compare. The
+# machine's speed varies from run to run (T is one measurement, and the run is short): when the
+# run finishes before the signal arrives, the same case is repeated with an earlier signal.
 interrupt() { # name signal fraction
-  local dir=$1 sig=$2 frac=$3
-  "$SHEARJAM" run run.toml --quiet --out "$dir" > /dev/null 2> "$dir.err" & # not via run(): $! must be shearjam
-  local pid=$!
-  sleep "$(mul "$T" "$frac")"
-  kill -s "$sig" $pid 2> /dev/null || true
-  set +e; wait $pid; local rc=$?; set -e
+  local dir=$1 sig=$2 frac=$3 rc tries
+  for tries in 1 2 3 4 5; do
+    rm -rf "$dir"
+    "$SHEARJAM" run run.toml --quiet --out "$dir" > /dev/null 2> "$dir.err" & # not via run(): $! must be shearjam
+    local pid=$!
+    sleep "$(mul "$T" "$frac")"
+    kill -s "$sig" $pid 2> /dev/null || true
+    set +e; wait $pid; rc=$?; set -e
+    [ $rc -eq 0 ] || break
+    echo "note: $dir finished before SIG$sig at $(mul "$T" "$frac") s; again, earlier"
+    frac=$(mul "$frac" 0.7)
+  done
   case $sig in
     TERM|INT) [ $rc -eq 4 ] || fail "$dir: exit $rc after SIG$sig (expected 4)"
               grep -q 'continue with --resume' "$dir.err" || fail "$dir: no message" ;;
-    KILL) [ $rc -eq 137 ] || fail "$dir: exit $rc after kill -9 (run too fast?)" ;;
+    KILL) [ $rc -eq 137 ] || fail "$dir: exit $rc after kill -9" ;;
   esac
   ls "$dir" | grep -q '\.tmp\.' && echo "note: $dir holds a temporary file of the killed write"
   run --out "$dir" --resume > /dev/null || fail "$dir: resume"
@@ -90,7 +98,15 @@ for bad in "shear.rate=2e-3:shear.rate" "system.seed=2:system.seed" \
 done
 
 # damaged checkpoints are refused with a clear message and left as they are
-set +e; "$SHEARJAM" run run.toml --quiet --out dmg > /dev/null 2>&1 & pid=$!; sleep "$(mul "$T" 0.5)"; kill -TERM $pid; wait $pid; set -e
+frac=0.5
+for tries in 1 2 3 4 5; do # as in interrupt(): stop the run half-way, earlier if it was too fast
+  rm -rf dmg
+  set +e; "$SHEARJAM" run run.toml --quiet --out dmg > /dev/null 2>&1 & pid=$!
+  sleep "$(mul "$T" "$frac")"; kill -TERM $pid 2> /dev/null; wait $pid; rc=$?; set -e
+  [ $rc -eq 0 ] || break
+  frac=$(mul "$frac" 0.7)
+done
+[ $rc -eq 4 ] || fail "dmg: exit $rc after SIGTERM"
 cp -a dmg dmg-good
 $py - dmg/checkpoint.bin <<'PY'
 import sys

@@ -72,10 +72,17 @@ before=$(find local -name summary.json -printf '%p %T@\n' | sort)
 [ "$(find local -name summary.json -printf '%p %T@\n' | sort)" = "$before" ] || fail "finished points were rerun"
 
 # local: SIGTERM mid-sweep, then the same command again
-"$SHEARJAM" sweep plan.toml --out stop --jobs 2 --quiet & pid=$!
-sleep "$(at 0.5)" # the first round of points done, the second running
-kill -TERM $pid
-set +e; wait $pid; rc=$?; set -e
+# (T is one measurement of a short sweep: when the sweep is done before the signal, again earlier)
+frac=0.5
+for tries in 1 2 3 4 5; do
+  rm -rf stop
+  "$SHEARJAM" sweep plan.toml --out stop --jobs 2 --quiet & pid=$!
+  sleep "$(at "$frac")" # the first round of points done, the second running
+  kill -TERM $pid 2> /dev/null || true
+  set +e; wait $pid; rc=$?; set -e
+  [ $rc -eq 0 ] || break
+  frac=$(awk -v a="$frac" 'BEGIN { print a * 0.7 }')
+done
 [ $rc -eq 4 ] || fail "stopped sweep exit $rc (sweep takes $T s)"
 done_before=$(find stop -name summary.json -printf '%p %T@\n' | sort)
 [ "$(find stop -name checkpoint.bin | wc -l)" -ge 1 ] || fail "no checkpoints after the stop"
@@ -89,8 +96,13 @@ echo "ok: SIGTERM and restart (local)"
 
 # MPI: kill -9 one worker's run, SIGTERM every rank, restart
 "${mpi[@]}" "$SHEARJAM" sweep plan.toml --out mstop --quiet > mstop.log 2>&1 & mpid=$!
-sleep "$(at 0.5)"
-victim=$(pgrep -f "shearjam run .*--out mstop/" | head -1 || true)
+sleep "$(at 0.3)"
+victim=""
+for tries in $(seq 100); do # a point is running most of the time; wait for one (<= 5 s)
+  victim=$(pgrep -f "shearjam run .*--out mstop/" | head -1 || true)
+  [ -n "$victim" ] && break
+  sleep 0.05
+done
 [ -n "$victim" ] || fail "no running point to kill -9 (sweep takes $T s)"
 kill -9 "$victim"
 sleep "$(at 0.1)"
