@@ -59,6 +59,7 @@ add_library(shearjam_core
   src/progress.cpp
   src/fault.cpp
   src/gsd.cpp
+  src/gsd_reader.cpp
   src/checkpoint.cpp
   src/run.cpp
   src/contacts.cpp
