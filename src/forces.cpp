@@ -127,8 +127,7 @@ SHEARJAM_MULTIVERSION void disk_loop(const Particles& p, const Box& box, const N
     fx[i] += fxi;
     fy[i] += fyi;
   }
-  for (int k = 0; k < 4; ++k)
-    tot.virial[k] = vir[k];
+  for (int k = 0; k < 4; ++k) tot.virial[k] = vir[k];
   tot.energy = energy;
   tot.contacts = contacts;
   tot.by_type[0] = contacts;
@@ -225,8 +224,7 @@ SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles& p, const Box& box
       if (bflag[q] == 2.0) [[unlikely]] {
         const PairForce pf = pair_force({bdx[q], bdy[q]}, {buxi[q], buyi[q]}, bai[q], R[i],
                                         {buxj[q], buyj[q]}, baj[q], R[j], false);
-        if (!pf.contact)
-          continue;
+        if (!pf.contact) continue;
         if (pf.crossed) {
           if (tot.crossed++ == 0) {
             tot.crossed_i = i;
@@ -264,11 +262,9 @@ SHEARJAM_MULTIVERSION void rod_loop(const Particles& p, const Box& box, const Ne
       double dx = xi - x[j], dy = yi - y[j];
       Box::minimum_image(dx, dy, L, inv_L, gL);
       const double reach = ai + a[j] + Ri + R[j];
-      if (dx * dx + dy * dy >= reach * reach)
-        continue;
+      if (dx * dx + dy * dy >= reach * reach) continue;
       const PairForce pf = pair_force({dx, dy}, ui, ai, Ri, {ux[j], uy[j]}, a[j], R[j]);
-      if (!pf.contact)
-        continue;
+      if (!pf.contact) continue;
       if (pf.crossed) {
         if (tot.crossed++ == 0) {
           tot.crossed_i = static_cast<std::int32_t>(i);
@@ -296,11 +292,9 @@ SHEARJAM_MULTIVERSION void rod_loop(const Particles& p, const Box& box, const Ne
     fy[i] += fyi;
     tau[i] += ti;
   }
-  for (int k = 0; k < 4; ++k)
-    tot.virial[k] = vir[k];
+  for (int k = 0; k < 4; ++k) tot.virial[k] = vir[k];
   tot.energy = energy;
-  for (int k = 0; k < 3; ++k)
-    tot.by_type[k] = by_type[k];
+  for (int k = 0; k < 3; ++k) tot.by_type[k] = by_type[k];
   tot.contacts = by_type[0] + by_type[1] + by_type[2];
 }
 
@@ -310,21 +304,17 @@ void spine_directions(const Particles& p, ForceField& f) {
   const std::size_t n = p.size();
   const double* __restrict a = p.a.data();
   std::size_t rods = 0; // a count, not a short-circuit chain, so the loop vectorises
-  for (std::size_t i = 0; i < n; ++i)
-    rods += a[i] != 0.0;
+  for (std::size_t i = 0; i < n; ++i) rods += a[i] != 0.0;
   f.disks = rods == 0;
-  if (f.disks)
-    return; // disks: orientation enters neither forces nor drag
+  if (f.disks) return; // disks: orientation enters neither forces nor drag
   sin_cos_array(p.theta.data(), f.uy.data(), f.ux.data(), n);
 }
 
 void compute_forces(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
                     ForceTotals& tot, bool want_totals, std::vector<ContactRecord>* contacts) {
   tot = ForceTotals{};
-  if (contacts)
-    contacts->clear();
-  if (!want_totals)
-    contacts = nullptr;
+  if (contacts) contacts->clear();
+  if (!want_totals) contacts = nullptr;
   std::fill(f.fx.begin(), f.fx.end(), 0.0);
   std::fill(f.fy.begin(), f.fy.end(), 0.0);
   std::fill(f.tau.begin(), f.tau.end(), 0.0);

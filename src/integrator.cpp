@@ -43,13 +43,11 @@ SHEARJAM_MULTIVERSION void overdamped_velocities(const Particles& p, const Mobil
 Heun::Heun(double dt, double rate, const Particles& p) : dt_(dt), rate_(rate), mob_(p) {
   const std::size_t n = p.size();
   f_.resize(n);
-  for (auto* v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_, &vx2_, &vy2_, &w2_})
-    v->assign(n, 0.0);
+  for (auto* v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_, &vx2_, &vy2_, &w2_}) v->assign(n, 0.0);
 }
 
 void Heun::check_crossed(std::int64_t n) const {
-  if (tot_.crossed == 0)
-    return;
+  if (tot_.crossed == 0) return;
   throw BlowUp(fmt::format("spines of particles {} and {} crossed (overlap too large) at step {}, "
                            "strain {:.6f}",
                            tot_.crossed_i, tot_.crossed_j, n, strain_at(n)),

@@ -25,8 +25,7 @@ SHEARJAM_MULTIVERSION bool NeighborList::valid(const Particles& p, double gamma_
   // threshold: counting the particles at or above it is a plain sum, which vectorises (a max
   // reduction does not without -ffinite-math-only).
   const double thresh = 0.5 * (skin_ - adg * (dmax_ + skin_));
-  if (!(thresh > 0.0))
-    return false;
+  if (!(thresh > 0.0)) return false;
   const std::size_t n = p.size();
   const double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict th = p.theta.data(), * __restrict a = p.a.data(), * __restrict xr = xr_.data(), * __restrict yr = yr_.data(), * __restrict thr = thr_.data();
   std::int64_t over = 0;
@@ -67,8 +66,7 @@ void NeighborList::build(const Particles& p, const Box& box, double gamma_total)
   uy_.resize(n);
   sin_cos_array(p.theta.data(), uy_.data(), ux_.data(), n);
   double rmax = 0.0;
-  for (std::size_t i = 0; i < n; ++i)
-    rmax = std::max(rmax, p.R[i]);
+  for (std::size_t i = 0; i < n; ++i) rmax = std::max(rmax, p.R[i]);
   dmax_ = 2.0 * rmax;
   const double rc = list_range(p); // centre-centre candidate range
   start_.assign(n + 1, 0);
@@ -78,8 +76,7 @@ void NeighborList::build(const Particles& p, const Box& box, double gamma_total)
     double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
     box.minimum_image(dx, dy);
     const double reach = p.a[i] + p.a[j] + p.R[i] + p.R[j] + skin_;
-    if (dx * dx + dy * dy >= reach * reach)
-      return false;
+    if (dx * dx + dy * dy >= reach * reach) return false;
     const double cut = p.R[i] + p.R[j] + skin_;
     const SpineGeometry g =
         spine_distance({dx, dy}, {ux_[i], uy_[i]}, p.a[i], {ux_[j], uy_[j]}, p.a[j]);
@@ -94,8 +91,7 @@ void NeighborList::build(const Particles& p, const Box& box, double gamma_total)
   if (ncx < 3 || ncy < 3) {
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = i + 1; j < n; ++j)
-        if (consider(i, j))
-          nbr_.push_back(static_cast<std::int32_t>(j));
+        if (consider(i, j)) nbr_.push_back(static_cast<std::int32_t>(j));
       start_[i + 1] = static_cast<std::int32_t>(nbr_.size());
     }
     fill_first();

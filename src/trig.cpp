@@ -18,8 +18,7 @@ SHEARJAM_MULTIVERSION void sin_cos_array(const double* th_in, double* s_out, dou
   if (outside == 0) [[likely]]
     return;
   for (std::size_t i = 0; i < n; ++i)
-    if (!(std::abs(th[i]) <= kTrigReductionLimit))
-      ::sincos(th[i], &s[i], &c[i]);
+    if (!(std::abs(th[i]) <= kTrigReductionLimit)) ::sincos(th[i], &s[i], &c[i]);
 }
 
 } // namespace shearjam

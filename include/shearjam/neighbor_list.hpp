@@ -35,8 +35,7 @@ public:
 
   // Ensures validity, rebuilding if needed; returns true if it rebuilt.
   bool update(const Particles& p, const Box& box, double gamma_total) {
-    if (built_ && valid(p, gamma_total))
-      return false;
+    if (built_ && valid(p, gamma_total)) return false;
     build(p, box, gamma_total);
     return true;
   }

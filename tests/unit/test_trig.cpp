@@ -70,16 +70,14 @@ TEST(Trig, NearMultiplesOfHalfPi) {
 TEST(Trig, ArrayEqualsScalarBitForBit) {
   Rng rng(5);
   std::vector<double> th(1003), s(th.size()), c(th.size());
-  for (auto& t : th)
-    t = 200.0 * (rng.uniform() - 0.5);
+  for (auto& t : th) t = 200.0 * (rng.uniform() - 0.5);
   th[7] = 3.0e6;
   th[8] = -kTrigReductionLimit * 1.5;
   th[9] = NAN;
   th[10] = INFINITY;
   sin_cos_array(th.data(), s.data(), c.data(), th.size());
   for (std::size_t i = 0; i < th.size(); ++i) {
-    if (i >= 7 && i <= 10)
-      continue;
+    if (i >= 7 && i <= 10) continue;
     double s1, c1;
     sin_cos(th[i], s1, c1);
     ASSERT_TRUE(same_bits(s[i], s1) && same_bits(c[i], c1)) << "angle " << th[i];
