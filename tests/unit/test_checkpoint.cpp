@@ -48,7 +48,9 @@ void expect_same(const RunState& a, const RunState& b) {
   EXPECT_EQ(a.nlist.built, b.nlist.built);
   EXPECT_EQ(a.nlist.builds, b.nlist.builds);
   EXPECT_EQ(a.nlist.gamma_ref, b.nlist.gamma_ref);
+  EXPECT_EQ(a.nlist.dmax, b.nlist.dmax);
   EXPECT_EQ(a.nlist.xr, b.nlist.xr);
+  EXPECT_EQ(a.nlist.yr, b.nlist.yr);
   EXPECT_EQ(a.nlist.thr, b.nlist.thr);
   EXPECT_EQ(a.nlist.start, b.nlist.start);
   EXPECT_EQ(a.nlist.nbr, b.nlist.nbr);
