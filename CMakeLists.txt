@@ -81,6 +81,8 @@ add_library(shearjam_analysis
   src/analysis/least_squares.cpp
   src/analysis/runs.cpp
   src/analysis/rheology.cpp
+  src/analysis/fits.cpp
+  src/analysis/report.cpp
   src/analysis/analyze.cpp
 )
 add_library(shearjam::analysis ALIAS shearjam_analysis)

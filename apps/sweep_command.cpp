@@ -106,7 +106,7 @@ struct Sweep {
     const int dep = plan.points[i].depends_on;
     if (dep >= 0) {
       argv.push_back("--set");
-      argv.push_back("init.from=" + fs::absolute(dir(dep) / "final.gsd").string());
+      argv.push_back("init.from=" + (dir(dep) / "final.gsd").lexically_normal().string());
     }
     return argv;
   }

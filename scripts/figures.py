@@ -35,10 +35,30 @@ def read_csv(name):
     return rows
 
 
-points = read_csv("points.csv")
-runs = read_csv("runs.csv")
+all_points = read_csv("points.csv")
+all_runs = read_csv("runs.csv")
 fits = json.load(open(os.path.join(out, "fits.json")))
 made = []
+
+# Figures never mix system sizes: each alpha is drawn at its main N (the one with the most state
+# points); the other sizes appear in the finite-size figure only.
+main_n = {}
+for a in {r["alpha"] for r in all_points}:
+    counts = {}
+    for r in all_points:
+        if r["alpha"] == a:
+            counts[r["N"]] = counts.get(r["N"], 0) + 1
+    main_n[a] = max(sorted(counts), key=lambda n: counts[n])
+
+
+def at_main_n(e):
+    return e.get("N", main_n.get(e["alpha"])) == main_n.get(e["alpha"])
+
+
+points = [r for r in all_points if at_main_n(r)]
+runs = [r for r in all_runs if at_main_n(r)]
+for k in ("herschel_bulkley", "herschel_bulkley_rejected", "phi_J", "scaling", "collapse", "Z_J"):
+    fits[k] = [e for e in fits.get(k, []) if at_main_n(e) and e.get("status", "ok") == "ok"]
 
 
 def val(r, k):
@@ -271,23 +291,52 @@ if points:
     save(fig, "15_mu_J")
 
 # Fig. 17, 18: Z_J and contact-type fractions at phi_J vs alpha
+# (filled: each alpha's smallest rate; open: the next-smallest, the paper's open symbols)
 zj = sorted(fits.get("Z_J", []), key=lambda e: e["alpha"])
+rank_style = {0: dict(marker="o"), 1: dict(marker="o", mfc="none", ls="--")}
 if zj:
     fig, ax = plt.subplots(figsize=(5, 3.6))
-    ax.errorbar([e["alpha"] for e in zj], [e["Z_J"] for e in zj], yerr=[e["Z_J_err"] for e in zj], marker="o", capsize=2)
+    for rank, kw in rank_style.items():
+        es = [e for e in zj if e.get("rate_rank", 0) == rank]
+        if es:
+            ax.errorbar([e["alpha"] for e in es], [e["Z_J"] for e in es], yerr=[e["Z_J_err"] for e in es], capsize=2,
+                        label="smallest γ̇" if rank == 0 else "next-smallest γ̇", **kw)
     ax.set_xlabel("asphericity α")
     ax.set_ylabel("Z_J (rattlers excluded, side–side twice)")
+    ax.legend(fontsize=7)
     save(fig, "17_Z_J")
     fig, ax = plt.subplots(figsize=(5, 3.6))
-    for k, lab in [("frac_side_side", "side–side"), ("frac_tip_side", "tip–side"), ("frac_tip_tip", "tip–tip")]:
-        es = [e for e in zj if k in e and e[k] is not None]
-        if es:
-            ax.errorbar([e["alpha"] for e in es], [e[k] for e in es], yerr=[e[k + "_err"] for e in es], marker="o",
-                        capsize=2, label=lab)
+    for (k, lab), colour in zip([("frac_side_side", "side–side"), ("frac_tip_side", "tip–side"),
+                                 ("frac_tip_tip", "tip–tip")], ["C0", "C1", "C2"]):
+        for rank, kw in rank_style.items():
+            es = [e for e in zj if k in e and e[k] is not None and e.get("rate_rank", 0) == rank]
+            if es:
+                ax.errorbar([e["alpha"] for e in es], [e[k] for e in es], yerr=[e[k + "_err"] for e in es], capsize=2,
+                            color=colour, label=lab if rank == 0 else None, **kw)
     ax.set_xlabel("asphericity α")
     ax.set_ylabel("fraction of contacts at φ_J")
+    ax.set_title("filled: smallest γ̇, open: next-smallest", fontsize=8)
     ax.legend(fontsize=7)
     save(fig, "18_contact_types")
+
+# Finite size: every (alpha, phi, rate) run at more than one N, observables against N
+sizes = {}
+for r in all_points:
+    sizes.setdefault((r["alpha"], r["phi"], r["rate"]), []).append(r)
+common = {k: sorted(v, key=lambda r: r["N"]) for k, v in sizes.items() if len(v) > 1}
+if common:
+    keys = [("p", "p"), ("sigma", "σ"), ("mu", "μ"), ("theta_minus_deg", "θ₋ (deg)"), ("S2", "S₂"),
+            ("Z_no_rattlers", "Z (no rattlers)")]
+    fig, axs = plt.subplots(1, len(keys), figsize=(3 * len(keys), 3.2))
+    for (a, phi, rate), rs in sorted(common.items()):
+        for ax, (k, lab) in zip(axs, keys):
+            errplot(ax, rs, "N", k, f"α = {a:g}, φ = {phi:g}, γ̇ = {rate:g}")
+            ax.set_xscale("log", base=2)
+            ax.set_xlabel("N")
+            ax.set_ylabel(lab)
+    axs[0].legend(fontsize=6)
+    fig.suptitle("finite-size check: the same state point at several N")
+    save(fig, "finite_size")
 
 # Figs. 20-22, 25: P(theta) and R(theta) from the runs' summary.json
 arrays = []
@@ -299,6 +348,18 @@ for r in runs:
     ca = s.get("contact_angle")
     if ca and ca.get("P"):
         arrays.append((r, ca))
+# Several runs (seeds) of one state point: their arrays averaged with equal weights.
+merged = {}
+for r, ca in arrays:
+    merged.setdefault((r["alpha"], r["phi"], r["rate"]), []).append((r, ca))
+arrays = []
+for group in merged.values():
+    r, ca = group[0]
+    if len(group) > 1:
+        ca = dict(ca)
+        for k in ("P", "R"):
+            ca[k] = list(np.nanmean([[math.nan if v is None else v for v in c[k]] for _, c in group], axis=0))
+    arrays.append((r, ca))
 
 
 def centres(ca):

@@ -82,6 +82,40 @@ std::vector<AxisValue> axis_values(const std::string& key, const toml::node& n) 
   return out;
 }
 
+// [sweep.follow."leader"]: keys whose values change together with an axis (one value per
+// value of the leader, in order), e.g. a strain and discard for each rate. They do not enter
+// the directory names. Returned per axis: (key, values).
+using Followers = std::vector<std::pair<std::string, std::vector<AxisValue>>>;
+std::vector<Followers> followers_of(const toml::table* follow, const std::vector<std::string>& axes,
+                                    const std::vector<std::vector<AxisValue>>& values) {
+  std::vector<Followers> out(axes.size());
+  if (!follow) return out;
+  for (auto&& [lk, lv] : *follow) {
+    const std::string leader(lk.str());
+    const auto it = std::find(axes.begin(), axes.end(), leader);
+    if (it == axes.end())
+      throw ConfigError(fmt::format("sweep: sweep.follow.\"{}\" follows a key that is not an axis of [sweep]", leader));
+    const auto* keys = lv.as_table();
+    if (!keys)
+      throw ConfigError(fmt::format("sweep: sweep.follow.\"{}\" must be a section of \"section.key\" = [values]", leader));
+    const auto a = static_cast<std::size_t>(it - axes.begin());
+    for (auto&& [fk, fv] : *keys) {
+      const std::string key(fk.str());
+      if (key.find('.') == std::string::npos || std::find(axes.begin(), axes.end(), key) != axes.end())
+        throw ConfigError(fmt::format("sweep: sweep.follow.\"{}\": \"{}\" must name section.key and not be an "
+                                      "axis itself", leader, key));
+      if (!fv.as_array())
+        throw ConfigError(fmt::format("sweep: sweep.follow.\"{}\": \"{}\" must be a list", leader, key));
+      auto vals = axis_values(key, fv);
+      if (vals.size() != values[a].size())
+        throw ConfigError(fmt::format("sweep: sweep.follow.\"{}\": \"{}\" has {} values (allowed: exactly "
+                                      "{}, one per value of {})", leader, key, vals.size(), values[a].size(), leader));
+      out[a].emplace_back(key, std::move(vals));
+    }
+  }
+  return out;
+}
+
 } // namespace
 
 double estimated_cost_seconds(const Config& c) {
@@ -99,9 +133,15 @@ SweepPlan parse_sweep_plan(const std::string& text, const std::string& source) {
   }
   SweepPlan plan;
   std::vector<std::vector<AxisValue>> values;
+  const toml::table* follow = nullptr;
   if (const auto* sw = tbl["sweep"].as_table()) {
     for (auto&& [k, v] : *sw) {
       const std::string key(k.str());
+      if (key == "follow") {
+        if (!(follow = v.as_table()))
+          throw ConfigError("sweep: sweep.follow must be a section ([sweep.follow.\"section.key\"])");
+        continue;
+      }
       if (key.find('.') == std::string::npos)
         throw ConfigError(fmt::format("sweep: key \"{}\" must name section.key (e.g. \"system.phi\")", key));
       plan.axes.push_back(key);
@@ -128,6 +168,7 @@ SweepPlan parse_sweep_plan(const std::string& text, const std::string& source) {
     plan.axes = axes;
     values = vals;
   }
+  const auto followers = followers_of(follow, plan.axes, values);
   tbl.erase("sweep");
   if (const auto* init = tbl["init"].as_table())
     if (const auto* from = init->get("from"); from && from->is_string() && from->as_string()->get() == "previous") {
@@ -145,7 +186,9 @@ SweepPlan parse_sweep_plan(const std::string& text, const std::string& source) {
       const std::string name = key.substr(key.find('.') + 1);
       p.overrides.push_back(key + "=" + values[a][idx[a]].literal);
       p.name += (p.name.empty() ? "" : "/") + name + "=" + values[a][idx[a]].label;
+      for (const auto& [fkey, fvalues] : followers[a]) p.overrides.push_back(fkey + "=" + fvalues[idx[a]].literal);
     }
+    p.index = idx;
     if (p.name.empty()) p.name = "point";
     try {
       p.config = parse_config(base.str(), source, p.overrides);
@@ -169,13 +212,14 @@ SweepPlan parse_sweep_plan(const std::string& text, const std::string& source) {
         throw ConfigError(fmt::format("sweep: two points share the directory {} (values that differ only "
                                       "beyond the name's precision)", plan.points[i].name));
   if (plan.init_previous) {
-    // Within each group equal in everything but the rate, each point starts from the final
-    // configuration of the next higher rate.
-    std::map<std::string, std::vector<std::size_t>> groups;
+    // Within each group equal in every axis but the rate (and the keys that follow the rate),
+    // each point starts from the final configuration of the next higher rate.
+    const auto rate_axis = std::find(plan.axes.begin(), plan.axes.end(), "shear.rate") - plan.axes.begin();
+    std::map<std::vector<std::size_t>, std::vector<std::size_t>> groups;
     for (std::size_t i = 0; i < plan.points.size(); ++i) {
-      Config c = plan.points[i].config;
-      c.shear.rate = 0;
-      groups[to_toml(c)].push_back(i);
+      std::vector<std::size_t> key = plan.points[i].index;
+      if (rate_axis < static_cast<long>(key.size())) key[rate_axis] = 0;
+      groups[key].push_back(i);
     }
     for (auto& [k, g] : groups) {
       std::sort(g.begin(), g.end(), [&](auto a, auto b) { return plan.points[a].config.shear.rate > plan.points[b].config.shear.rate; });

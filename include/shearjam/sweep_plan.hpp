@@ -2,7 +2,9 @@
 // Sweep plans: a base configuration (the sections and keys of `shearjam run`) plus a [sweep]
 // section whose keys are lists or {start, stop, step} ranges for any config key. The product
 // of the axes gives the state points, each an ordinary run directory with a readable name
-// (alpha=4/phi=0.9000/rate=1e-05/seed=1). Every point is validated when the plan is read.
+// (alpha=4/phi=0.9000/rate=1e-05/seed=1). [sweep.follow."section.key"] gives keys that change
+// together with one axis (a strain and discard per rate), one value per value of that axis; they
+// are not part of the names. Every point is validated when the plan is read.
 #include <string>
 #include <vector>
 
@@ -14,6 +16,7 @@ struct SweepPoint {
   std::string name;                   // relative run directory
   std::vector<std::string> overrides; // section.key=value of this point's axis values
   Config config;                      // resolved and validated
+  std::vector<std::size_t> index;     // position on each axis (plan.axes order)
   int depends_on = -1;                // [init] from = "previous": the point at the next higher rate
   double cost_seconds = 0;            // estimated single-core wall time
 };

@@ -8,6 +8,7 @@
 #include <sstream>
 #include <sys/wait.h>
 
+#include "shearjam/analysis/report.hpp"
 #include "shearjam/analysis/rheology.hpp"
 #include "shearjam/analysis/runs.hpp"
 #include "shearjam/atomic_file.hpp"
@@ -46,9 +47,16 @@ AnalyzeReport analyze(const AnalyzeOptions& opt) {
                     {"scaling", {{"alpha", cfg.scaling_alpha}, {"phi_min", cfg.phi_min},
                                  {"phi_max", cfg.phi_max}, {"rate_max", cfg.scaling_rate_max},
                                  {"order", cfg.order}, {"collapse_rate_max", cfg.collapse_rate_max}}},
+                    {"phi_J", {{"min_significance", cfg.min_significance}}},
                     {"bootstrap", cfg.bootstrap}};
   write_file_atomic((out / "fits.json").string(), fits.dump(2) + "\n");
-  if (!opt.figures || col.runs.empty()) return rep;
+  auto report = [&] {
+    write_file_atomic((out / "report.md").string(), report_markdown(opt.inputs, rep.runs, points, fits, rep.figures));
+  };
+  if (!opt.figures || col.runs.empty()) {
+    report();
+    return rep;
+  }
   // Remove figures of an earlier analysis so the directory shows what the data now allow.
   for (const auto& e : fs::directory_iterator(out)) {
     const auto name = e.path().filename().string();
@@ -68,6 +76,7 @@ AnalyzeReport analyze(const AnalyzeOptions& opt) {
     if (name.starts_with("fig_") && name.ends_with(".png")) rep.figures.push_back(name);
   }
   std::sort(rep.figures.begin(), rep.figures.end());
+  report();
   return rep;
 }
 

@@ -61,6 +61,23 @@ done
 $py -c "import matplotlib.image as m; a = m.imread('out/fig_06_scaling_alpha4.png'); assert a.shape[0] > 300 and a.shape[1] > 1000, a.shape" \
   || fail "figure does not decode"
 
+# report.md: the tables with errors, what the phi_J fits left out, every figure by relative path
+$py - <<'PY' || fail "report.md"
+import json, os, re
+r = open("out/report.md").read()
+f = json.load(open("out/fits.json"))
+for h in ["## φ_J from the yield stresses", "## Herschel–Bulkley fits", "## Critical scaling", "## Z_J",
+          "## State points", "## Figures"]:
+    assert h in r, h
+power = [e for e in f["phi_J"] if e["alpha"] == 1.0 and e["quantity"] == "p" and e["method"] == "power"][0]
+assert power["N"] == 1024 and power["status"] == "ok" and power["used"], power
+assert re.search(r"\| 1 \| 1024 \| p₀ \| power \| 0\.8[78]\d* ± 0\.\d+ \|", r), "phi_J row"
+figs = re.findall(r"!\[[^]]*\]\(([^)]+)\)", r)
+assert len(figs) >= 18 and all(os.path.exists(os.path.join("out", p)) for p in figs), figs
+table = r.split("## State points")[1].split("##")[0]
+assert len(re.findall(r"^\| 4 \| 1024 \| 0\.\d{4} \|", table, re.M)) == 45, "state point rows"
+PY
+
 # bad analysis config and nothing to analyse
 printf '[scaling]\norder = 12\n' > bad.toml
 set +e; "$SHEARJAM" analyze runs --out out2 --config bad.toml 2> err.txt; rc=$?; set -e

@@ -163,3 +163,95 @@ TEST(Collect, DuplicatesCombineWithInverseVarianceWeights) {
   EXPECT_NEAR(pts[0].obs.at("p").mean, 1.2, 1e-12);
   EXPECT_NEAR(pts[0].obs.at("p").err, 1.0 / std::sqrt(125.0), 1e-12);
 }
+
+// The case of issue 11: alpha = 1, phi_J = 0.88, p0 = 0.02 (phi - phi_J)^1.1 and n = 0.4 above
+// phi_J, Newtonian p = eta_p rate below it, rates 1e-4 ... 1e-7, 0.5% noise. Herschel-Bulkley
+// fits below phi_J return yield stresses consistent with zero (some tiny and positive); when
+// they enter the phi_J extrapolation (min_significance = 0: every p0 >= 0, the earlier rule)
+// the fits are pulled far below phi_J. With the default rule they stay out, are listed with a
+// reason, and phi_J comes out right.
+namespace {
+std::vector<StatePoint> newtonian_below_jamming() {
+  std::mt19937_64 rng(17);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  const double phij = 0.88;
+  std::vector<StatePoint> pts;
+  for (double phi : {0.84, 0.85, 0.86, 0.87, 0.875, 0.885, 0.89, 0.90, 0.91, 0.92, 0.93})
+    for (double rate : {1e-4, 4e-5, 1e-5, 4e-6, 1e-6, 4e-7, 1e-7}) {
+      const double v = phi > phij ? 0.02 * std::pow(phi - phij, 1.1) + 0.05 * std::pow(rate, 0.4)
+                                  : 0.01 * rate / ((phij - phi) * (phij - phi));
+      StatePoint s;
+      s.alpha = 1.0, s.phi = phi, s.rate = rate, s.N = 1024, s.runs = 1;
+      for (const char* k : {"p", "sigma"}) s.obs[k] = {v * (1 + 0.005 * gauss(rng)), 0.005 * v};
+      pts.push_back(s);
+    }
+  return pts;
+}
+
+const nlohmann::json* phi_j_entry(const nlohmann::json& fits, const char* method) {
+  for (const auto& e : fits["phi_J"])
+    if (e["quantity"] == "p" && e["method"] == method) return &e;
+  return nullptr;
+}
+} // namespace
+
+TEST(PhiJ, YieldStressesConsistentWithZeroStayOut) {
+  const auto pts = newtonian_below_jamming();
+  AnalysisConfig cfg;
+  cfg.scaling_alpha = {};
+  cfg.min_significance = 0.0; // the earlier rule: every p0 >= 0 enters
+  const auto bad = analyze_points(pts, cfg);
+  const auto* bp = phi_j_entry(bad, "power");
+  const auto* bq = phi_j_entry(bad, "quadratic");
+  ASSERT_TRUE(bp && bq);
+  // Failure or a phi_J many errors from the truth: the problem exists.
+  auto wrong = [](const nlohmann::json& e) {
+    return e["status"] != "ok" || std::abs(e["phi_J"].get<double>() - 0.88) > 5 * e["phi_J_err"].get<double>() ||
+           e["chi2_dof"].get<double>() > 5;
+  };
+  EXPECT_TRUE(wrong(*bp) || wrong(*bq)) << bp->dump() << "\n" << bq->dump();
+
+  cfg.min_significance = 2.0;
+  const auto fits = analyze_points(pts, cfg);
+  const auto* pw = phi_j_entry(fits, "power");
+  ASSERT_TRUE(pw);
+  ASSERT_EQ((*pw)["status"], "ok") << pw->dump();
+  EXPECT_NEAR((*pw)["phi_J"].get<double>(), 0.88, 2 * (*pw)["phi_J_err"].get<double>());
+  EXPECT_NEAR((*pw)["exponent"].get<double>(), 1.1, 2 * (*pw)["exponent_err"].get<double>());
+  EXPECT_LT((*pw)["chi2_dof"].get<double>(), 3.0);
+  EXPECT_EQ((*pw)["N"], 1024);
+  // every phi below phi_J is listed as left out, with a reason; none above
+  std::vector<double> out;
+  for (const auto& x : (*pw)["excluded"]) {
+    out.push_back(x["phi"]);
+    EXPECT_FALSE(x["reason"].get<std::string>().empty());
+  }
+  for (double phi : {0.84, 0.85, 0.86, 0.87, 0.875})
+    EXPECT_NE(std::find(out.begin(), out.end(), phi), out.end()) << phi;
+  for (double phi : out) EXPECT_LT(phi, 0.88);
+  EXPECT_EQ((*pw)["used"].size(), 6u);
+}
+
+// Runs of different N never enter one fit: two sizes give two sets of entries.
+TEST(PhiJ, SystemSizesAreFittedSeparately) {
+  auto pts = newtonian_below_jamming();
+  const std::size_t n = pts.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    StatePoint s = pts[i];
+    s.N = 256;
+    s.obs["p"].mean *= 1.5; // a "finite-size" shift that would spoil a mixed fit
+    pts.push_back(s);
+  }
+  AnalysisConfig cfg;
+  cfg.scaling_alpha = {};
+  const auto fits = analyze_points(pts, cfg);
+  int power = 0;
+  for (const auto& e : fits["phi_J"])
+    if (e["quantity"] == "p" && e["method"] == "power") {
+      ++power;
+      EXPECT_EQ(e["status"], "ok") << e.dump();
+      EXPECT_EQ(e["used"].size(), 6u) << e.dump();
+    }
+  EXPECT_EQ(power, 2);
+  for (const auto& e : fits["herschel_bulkley"]) EXPECT_EQ(e["points"], 7) << e.dump(); // 7 rates, not 14
+}

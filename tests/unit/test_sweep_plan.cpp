@@ -69,3 +69,52 @@ TEST(SweepPlan, BadPlansNameKeyAndPoint) {
   EXPECT_NE(message("[sweep]\n\"system.phi\" = { start = 0.8, stop = 0.9, step = 0 }\n").find("step"), std::string::npos);
   EXPECT_NE(message("[sweep]\n\"system.phi\" = [0.80001, 0.80002]\n").find("share the directory"), std::string::npos);
 }
+
+TEST(SweepPlan, FollowersChangeWithTheirAxisAndStayOutOfNames) {
+  const SweepPlan p = parse_sweep_plan(R"([shear]
+strain = 1.0
+discard = 0.1
+[init]
+from = "previous"
+[sweep]
+"system.phi" = [0.8, 0.9]
+"shear.rate" = [1e-3, 1e-4]
+"system.seed" = [1, 2]
+[sweep.follow."shear.rate"]
+"shear.strain" = [4.0, 2.0]
+"shear.discard" = [1.5, 0.5]
+)", "plan");
+  ASSERT_EQ(p.points.size(), 8u);
+  EXPECT_EQ(p.points[0].name, "phi=0.8000/rate=0.001/seed=1");
+  for (const auto& pt : p.points) {
+    const bool fast = pt.config.shear.rate == 1e-3;
+    EXPECT_EQ(pt.config.shear.strain, fast ? 4.0 : 2.0) << pt.name;
+    EXPECT_EQ(pt.config.shear.discard, fast ? 1.5 : 0.5) << pt.name;
+    if (fast) {
+      EXPECT_EQ(pt.depends_on, -1) << pt.name;
+    } else {
+      // the chain links the same packing and seed, although strain and discard differ
+      ASSERT_GE(pt.depends_on, 0) << pt.name;
+      const auto& dep = p.points[pt.depends_on];
+      EXPECT_EQ(dep.config.shear.rate, 1e-3);
+      EXPECT_EQ(dep.config.system.phi, pt.config.system.phi);
+      EXPECT_EQ(dep.config.system.seed, pt.config.system.seed);
+    }
+  }
+}
+
+TEST(SweepPlan, BadFollowersAreRefusedNamingTheKey) {
+  auto message = [](const std::string& extra) {
+    try {
+      parse_sweep_plan("[sweep]\n\"shear.rate\" = [1e-3, 1e-4]\n" + extra, "plan");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("accepted");
+  };
+  EXPECT_NE(message("[sweep.follow.\"shear.rate\"]\n\"shear.strain\" = [4.0]\n").find("has 1 values (allowed: exactly 2"), std::string::npos);
+  EXPECT_NE(message("[sweep.follow.\"system.phi\"]\n\"shear.strain\" = [4.0]\n").find("not an axis"), std::string::npos);
+  EXPECT_NE(message("[sweep.follow.\"shear.rate\"]\n\"shear.rate\" = [4.0, 2.0]\n").find("not be an axis"), std::string::npos);
+  EXPECT_NE(message("[sweep.follow.\"shear.rate\"]\n\"shear.strainn\" = [4.0, 2.0]\n").find("unknown key shear.strainn"), std::string::npos);
+  EXPECT_NE(message("[sweep.follow.\"shear.rate\"]\n\"shear.discard\" = [4.0, 20.0]\n").find("shear.discard"), std::string::npos);
+}

@@ -15,6 +15,7 @@ namespace shearjam {
 
 struct AnalysisConfig {
   double hb_rate_max = 1e-4;             // [herschel_bulkley] rate_max
+  double min_significance = 2.0;         // [phi_J] min_significance: y0 >= this many errors to enter phi_J fits
   std::vector<double> scaling_alpha = {4.0}; // [scaling] alpha
   double phi_min = 0.88, phi_max = 0.911;
   std::vector<double> scaling_rate_max = {1e-4, 8e-5, 6e-5, 4e-5, 2e-5, 1e-5};
@@ -44,7 +45,9 @@ FitResult fit_phi_j_quadratic(const std::vector<double>& phi, const std::vector<
 FitResult fit_scaling(const std::vector<double>& phi, const std::vector<double>& rate,
                       const std::vector<double>& p, const std::vector<double>& err, int order);
 
-// Everything in fits.json, from the combined state points.
+// Everything in fits.json, from the combined state points, separately for each (alpha, N):
+// every entry carries both. The phi_J fits use only yield stresses at least min_significance
+// errors above zero; each phi_J entry lists the phi it used and those it left out, with why.
 nlohmann::json analyze_points(const std::vector<StatePoint>& points, const AnalysisConfig& cfg);
 
 } // namespace shearjam
