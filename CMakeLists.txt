@@ -53,6 +53,7 @@ add_library(shearjam_core
   src/statistics.cpp
   src/config.cpp
   src/atomic_file.cpp
+  src/dir_lock.cpp
   src/timeseries.cpp
   src/summary.cpp
   src/simulation.cpp

@@ -12,12 +12,16 @@ build: deps
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
 	cmake --build $(BUILD) -j $(JOBS)
 
-# A miniature study: a sweep, its analysis, a picture (a few minutes on 2 cores).
+# A miniature study: a sweep, its analysis, a picture (a few minutes on 2 cores); then the
+# analysis of the committed alpha = 4 study, which prints its phi_J table.
 demo: build
 	./$(BUILD)/shearjam sweep configs/demo-sweep.toml --out demo-study --jobs $(JOBS)
 	./$(BUILD)/shearjam analyze demo-study --out demo-study/analysis
 	./$(BUILD)/shearjam render "demo-study/phi=0.9000/rate=0.001/seed=1" --forces -o demo-study/analysis/configuration.png
-	@echo "demo: state points in demo-study/, tables, fits.json and fig_*.png in demo-study/analysis/"
+	@echo "demo: state points in demo-study/, tables, fits.json, report.md and fig_*.png in demo-study/analysis/"
+	@echo "demo: the committed study studies/alpha4 (real fits; summaries only, a few seconds):"
+	./$(BUILD)/shearjam analyze studies/alpha4/runs studies/alpha4/runs-n1024 --config studies/alpha4/analysis.toml \
+	    --out demo-study/alpha4-analysis --no-figures
 
 # One state point with its summary table (~30-60 s).
 demo-run: build

@@ -1,4 +1,5 @@
 #include "render_command.hpp"
+#include "say.hpp"
 
 #include <filesystem>
 #include <fmt/format.h>
@@ -30,6 +31,8 @@ int render_command(const RenderArgs& a) {
     file = (dir / "final.gsd").string();
     if (!fs::exists(file)) file = (dir / "trajectory.gsd").string();
   }
+  if (a.width < 16 || a.width > 16384)
+    throw ConfigError(fmt::format("render: --width {} (allowed: 16 to 16384 pixels)", a.width));
   GsdFrame f;
   try {
     f = read_gsd_frame(file, index);

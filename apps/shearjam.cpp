@@ -4,12 +4,14 @@
 // SIGTERM after writing a checkpoint (continue with --resume).
 #include <CLI/CLI.hpp>
 #include <csignal>
+#include <unistd.h>
 #include <cstdio>
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
 #include "render_command.hpp"
 #include "sweep_command.hpp"
+#include "say.hpp"
 #include <thread>
 #include "shearjam/analysis/analyze.hpp"
 #include "shearjam/checkpoint.hpp"
@@ -22,10 +24,16 @@
 
 namespace {
 
-// Set by SIGINT/SIGTERM; the run polls it every step (the only process-wide state, as a
+using shearjam_cli::say;
+
+// Set by SIGINT/SIGTERM/SIGHUP; the run polls it every step (the only process-wide state, as a
 // signal handler can do nothing else safely).
 volatile std::sig_atomic_t g_stop = 0;
 extern "C" void on_stop_signal(int) { g_stop = 1; }
+
+// A message after a live progress line starts on a line of its own; elsewhere (logs, pipes)
+// it is exactly one line.
+const char* line_break() { return ::isatty(2) ? "\n" : ""; }
 
 void install_stop_handlers() {
   struct sigaction sa {};
@@ -33,6 +41,8 @@ void install_stop_handlers() {
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr); // terminal closed, ssh dropped: checkpoint like SIGTERM
+  ::signal(SIGPIPE, SIG_IGN);      // a closed pipe makes writes fail with EPIPE instead of killing
 }
 
 void print_table(const nlohmann::json& s) {
@@ -106,9 +116,15 @@ int main(int argc, char** argv) {
     if (sweep->parsed()) return shearjam_cli::sweep_command(sa);
     if (analyze->parsed()) {
       const auto rep = shearjam::analyze(ao);
-      for (const auto& w : rep.warnings) fmt::print(stderr, "shearjam analyze: warning: {}\n", w);
-      fmt::print("analyze: {} runs, {} state points -> {}/runs.csv, points.csv, fits.json\n", rep.runs,
+      for (const auto& w : rep.warnings) say("shearjam analyze: warning: {}\n", w);
+      fmt::print("analyze: {} runs, {} state points -> {}/runs.csv, points.csv, fits.json, report.md\n", rep.runs,
                  rep.points, ao.out);
+      for (const auto& e : rep.fits["phi_J"]) // the headline numbers; everything else is in report.md
+        if (e["status"] == "ok")
+          fmt::print("analyze: phi_J(alpha = {}, N = {}) from {}0, {:9}: {:.4f} +- {:.4f}  (chi2/dof {:.2f}, {} packings)\n",
+                     e["alpha"].get<double>(), e["N"].get<long long>(), e["quantity"].get<std::string>(),
+                     e["method"].get<std::string>(), e["phi_J"].get<double>(), e["phi_J_err"].get<double>(),
+                     e["chi2_dof"].get<double>(), e["used"].size());
       if (!rep.figures.empty())
         fmt::print("analyze: {} figures in {}: {}\n", rep.figures.size(), ao.out, fmt::join(rep.figures, " "));
       return 0;
@@ -127,22 +143,22 @@ int main(int argc, char** argv) {
     print_table(result.summary);
     return 0;
   } catch (const shearjam::Interrupted& e) {
-    fmt::print(stderr, "\nshearjam: {}\n", e.what());
+    say("{}shearjam: {}\n", line_break(), e.what());
     return 4;
   } catch (const shearjam::ConfigError& e) {
-    fmt::print(stderr, "shearjam: {}\n", e.what());
+    say("shearjam: {}\n", e.what());
     return 2;
   } catch (const shearjam::BlowUp& e) {
-    fmt::print(stderr, "\nshearjam: numerical blow-up: {}\n", e.what());
+    say("{}shearjam: numerical blow-up: {}\n", line_break(), e.what());
     return 3;
   } catch (const shearjam::PlacementError& e) {
-    fmt::print(stderr, "shearjam: {}\n", e.what());
+    say("shearjam: {}\n", e.what());
     return 2;
   } catch (const shearjam::CheckpointError& e) {
-    fmt::print(stderr, "shearjam: {}\n", e.what());
+    say("shearjam: {}\n", e.what());
     return 2;
   } catch (const std::exception& e) {
-    fmt::print(stderr, "\nshearjam: error: {}\n", e.what());
+    say("{}shearjam: error: {}\n", line_break(), e.what());
     return 1;
   }
 }

@@ -2,6 +2,7 @@
 // an ordinary `shearjam run ... --resume` child process, longest first; locally a pool of K
 // workers, under mpirun one worker per rank with rank 0 handing out points dynamically.
 #include "sweep_command.hpp"
+#include "say.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -13,6 +14,7 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <map>
+#include <optional>
 // the C API only: no deprecated MPI C++ bindings
 #define OMPI_SKIP_MPICXX 1
 #define MPICH_SKIP_MPICXX 1
@@ -23,6 +25,7 @@
 #include <unistd.h>
 
 #include "shearjam/atomic_file.hpp"
+#include "shearjam/dir_lock.hpp"
 #include "shearjam/simulation.hpp"
 #include "shearjam/sweep_plan.hpp"
 
@@ -146,6 +149,7 @@ pid_t spawn(const std::vector<std::string>& argv, const fs::path& log) {
   if (pid == 0) {
     ::signal(SIGINT, SIG_DFL);
     ::signal(SIGTERM, SIG_DFL);
+    ::signal(SIGHUP, SIG_DFL);
     const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
     if (fd >= 0) {
       ::dup2(fd, 1);
@@ -183,7 +187,7 @@ int run_local(Sweep& sw, int jobs, bool quiet) {
   for (;;) {
     if (g_sweep_stop && !stopping) {
       stopping = true;
-      fmt::print(stderr, "\nsweep: stop requested: checkpointing {} running point(s)\n", running.size());
+      say("\nsweep: stop requested: checkpointing {} running point(s)\n", running.size());
       for (auto& [pid, i] : running) ::kill(pid, SIGTERM);
     }
     while (!stopping && static_cast<int>(running.size()) < jobs) {
@@ -201,7 +205,7 @@ int run_local(Sweep& sw, int jobs, bool quiet) {
       running.erase(pid);
       sw.state[i] = outcome(status);
       if (sw.state[i] == State::Failed)
-        fmt::print(stderr, "\nsweep: point {} failed ({}); log: {}\n", sw.plan.points[i].name, describe(status),
+        say("\nsweep: point {} failed ({}); log: {}\n", sw.plan.points[i].name, describe(status),
                    (sw.dir(i) / "run.log").string());
       sw.write_state();
       continue;
@@ -210,13 +214,13 @@ int run_local(Sweep& sw, int jobs, bool quiet) {
     if (!quiet && now - last_print > std::chrono::seconds(tty() ? 2 : 30)) {
       last_print = now;
       const double el = std::chrono::duration<double>(now - t0).count();
-      fmt::print(stderr, "{}sweep: {}  ({:.0f} s, ETA {}){}", tty() ? "\r" : "", sw.counts(), el,
+      say("{}sweep: {}  ({:.0f} s, ETA {}){}", tty() ? "\r" : "", sw.counts(), el,
                  hours(eta(sw, el)), tty() ? "\x1b[K" : "\n");
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   sw.write_state();
-  if (!quiet) fmt::print(stderr, "\rsweep: {}\x1b[K\n", sw.counts());
+  if (!quiet) say("\rsweep: {}\x1b[K\n", sw.counts());
   if (stopping) return 4;
   for (auto s : sw.state)
     if (s != State::Done) return s == State::Failed ? 1 : 4;
@@ -247,7 +251,7 @@ int run_mpi(Sweep& sw, bool quiet) {
       msg[0] = i;
       msg[1] = static_cast<int>(outcome(status));
       if (outcome(status) == State::Failed)
-        fmt::print(stderr, "sweep: rank {}: point {} failed ({}); log: {}\n", rank, sw.plan.points[i].name,
+        say("sweep: rank {}: point {} failed ({}); log: {}\n", rank, sw.plan.points[i].name,
                    describe(status), (sw.dir(i) / "run.log").string());
     }
   }
@@ -264,7 +268,7 @@ int run_mpi(Sweep& sw, bool quiet) {
   for (;;) {
     if (g_sweep_stop && !stopping) {
       stopping = true;
-      fmt::print(stderr, "\nsweep: stop requested: every rank checkpoints its point\n");
+      say("\nsweep: stop requested: every rank checkpoints its point\n");
       if (own > 0) ::kill(own, SIGTERM);
     }
     for (int flag = 1; flag;) { // collect every pending request
@@ -282,7 +286,7 @@ int run_mpi(Sweep& sw, bool quiet) {
       if (::waitpid(own, &status, WNOHANG) == own) {
         sw.state[own_point] = outcome(status);
         if (sw.state[own_point] == State::Failed)
-          fmt::print(stderr, "\nsweep: rank 0: point {} failed ({}); log: {}\n", sw.plan.points[own_point].name,
+          say("\nsweep: rank 0: point {} failed ({}); log: {}\n", sw.plan.points[own_point].name,
                      describe(status), (sw.dir(own_point) / "run.log").string());
         own = -1;
         sw.write_state();
@@ -318,12 +322,12 @@ int run_mpi(Sweep& sw, bool quiet) {
     const auto now = std::chrono::steady_clock::now();
     if (!quiet && now - last_print > std::chrono::seconds(tty() ? 2 : 30)) {
       last_print = now;
-      fmt::print(stderr, "{}sweep ({} ranks): {}{}", tty() ? "\r" : "", size, sw.counts(), tty() ? "\x1b[K" : "\n");
+      say("{}sweep ({} ranks): {}{}", tty() ? "\r" : "", size, sw.counts(), tty() ? "\x1b[K" : "\n");
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
   sw.write_state();
-  if (!quiet) fmt::print(stderr, "\rsweep ({} ranks): {}\x1b[K\n", size, sw.counts());
+  if (!quiet) say("\rsweep ({} ranks): {}\x1b[K\n", size, sw.counts());
   if (stopping) return 4;
   for (auto s : sw.state)
     if (s != State::Done) return s == State::Failed ? 1 : 4;
@@ -361,11 +365,20 @@ int sweep_command(const SweepArgs& a) {
     return 0;
   }
   fs::create_directories(sw.out / ".sweep");
+  // One sweep per directory (its points' configs in .sweep/ would collide); under mpirun the
+  // lock is rank 0's.
+  std::optional<shearjam::DirLock> lock;
+  const char* rank = std::getenv("OMPI_COMM_WORLD_RANK");
+  if (!rank) rank = std::getenv("PMIX_RANK");
+  if (!rank) rank = std::getenv("PMI_RANK");
+  if (!rank || std::string(rank) == "0") lock.emplace(sw.out, "sweep");
   struct sigaction sa {};
   sa.sa_handler = on_sweep_signal;
   sigemptyset(&sa.sa_mask);
   sigaction(SIGINT, &sa, nullptr);
   sigaction(SIGTERM, &sa, nullptr);
+  sigaction(SIGHUP, &sa, nullptr); // terminal closed: the running points checkpoint
+  ::signal(SIGPIPE, SIG_IGN);
   if (under_mpi()) {
     MPI_Init(nullptr, nullptr);
     const int rc = run_mpi(sw, a.quiet);

@@ -220,14 +220,25 @@ void save_checkpoint(const std::string& path, const RunState& s) {
     if (::link(path.c_str(), link_tmp.c_str()) == 0) std::rename(link_tmp.c_str(), prev.c_str());
   }
   replace_file_atomic(path, [&](const std::string& tmp) {
-    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    if (fd < 0) throw std::runtime_error(fmt::format("cannot create {}: {}", tmp, std::strerror(errno)));
+    auto put = [&](const char* p, std::size_t n) {
+      while (n > 0) {
+        const ssize_t w = ::write(fd, p, n);
+        if (w < 0 && errno == EINTR) continue;
+        if (w < 0) {
+          const int e = errno;
+          ::close(fd);
+          throw std::runtime_error(fmt::format("cannot write {}: {}", tmp, std::strerror(e)));
+        }
+        p += w, n -= static_cast<std::size_t>(w);
+      }
+    };
     const std::size_t half = file.size() / 2;
-    out.write(file.data(), static_cast<std::streamsize>(half));
-    out.flush();
+    put(file.data(), half);
     fault_point("checkpoint"); // test hook: a kill in the middle of a checkpoint write
-    out.write(file.data() + half, static_cast<std::streamsize>(file.size() - half));
-    out.close();
-    if (!out) throw std::runtime_error(fmt::format("cannot write checkpoint {}", tmp));
+    put(file.data() + half, file.size() - half);
+    if (::close(fd) != 0) throw std::runtime_error(fmt::format("cannot write {}: {}", tmp, std::strerror(errno)));
   });
 }
 

@@ -1,11 +1,13 @@
 #include "shearjam/config.hpp"
 
 #include <cmath>
+#include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
 #include <functional>
 #include <sstream>
 #include <toml++/toml.h>
+#include <unistd.h>
 
 namespace shearjam {
 namespace {
@@ -30,6 +32,11 @@ std::string node_repr(const toml::node& n) {
   if (auto i = n.as_integer()) return std::to_string(i->get());
   if (auto f = n.as_floating_point()) return fmt_double(f->get());
   if (auto b = n.as_boolean()) return b->get() ? "true" : "false";
+  if (n.is_date() || n.is_time() || n.is_date_time()) {
+    std::stringstream ss;
+    n.visit([&](const auto& v) { ss << v; });
+    return ss.str();
+  }
   if (n.is_array()) return "[...]";
   if (n.is_table()) return "{...}";
   return "(value)";
@@ -54,7 +61,14 @@ std::int64_t get_int(const toml::node& n, const std::string& key) {
 }
 
 std::string get_string(const toml::node& n, const std::string& key) {
-  if (auto s = n.as_string()) return s->get();
+  if (auto s = n.as_string()) {
+    for (unsigned char ch : s->get())
+      if (ch < 0x20 || ch == 0x7f)
+        fail(key, nlohmann::json(s->get()).dump(), "holds a control character (NUL, line break, ...; not allowed in a path)");
+    return s->get();
+  }
+  if (n.is_date() || n.is_time() || n.is_date_time())
+    fail(key, node_repr(n), "is a TOML date or time, not a string (quote it: \"...\")");
   fail(key, node_repr(n), "has the wrong type (expected a string)");
 }
 
@@ -104,6 +118,8 @@ void apply_override(toml::table& tbl, const std::string& ov) {
   const std::string section = trim(ov.substr(0, dot));
   const std::string name = trim(ov.substr(dot + 1, eq - dot - 1));
   const std::string value = trim(ov.substr(eq + 1));
+  if (ov.find_first_of("\n\r") != std::string::npos)
+    throw ConfigError(fmt::format("--set {}.{}: the value holds a line break (one key=value per --set)", section, name));
   const Key* k = find_key(section, name);
   if (!k)
     throw ConfigError(fmt::format("--set {}: unknown key {}.{} (allowed: {})", ov, section, name,
@@ -118,6 +134,9 @@ void apply_override(toml::table& tbl, const std::string& ov) {
       fail(section + "." + name, value, "is not a valid value (expected a number)");
     parsed.insert("v", value); // unquoted string, e.g. a path
   }
+  // An unquoted text that TOML reads as a date, time, number or boolean (output.dir=2024-01-01)
+  // is taken as the text itself for a string key.
+  if (k->kind == Kind::String && !parsed["v"].is_string()) parsed.insert_or_assign("v", value);
   sec.insert_or_assign(name, *parsed["v"].node());
 }
 
@@ -156,11 +175,57 @@ Config parse_config(const std::string& text, const std::string& source,
 
 Config load_config(const std::string& path, const std::vector<std::string>& overrides) {
   std::ifstream in(path, std::ios::binary);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw ConfigError(fmt::format("config: {} is a directory (expected a TOML file)", path));
   if (!in) throw ConfigError(fmt::format("config: cannot read {}", path));
   std::stringstream ss;
   ss << in.rdbuf();
   return parse_config(ss.str(), path, overrides);
 }
+
+namespace {
+
+// shear.strain / (shear.rate * integrator.dt) must be a step count in [1, kMaxSteps]; the key
+// named is the one of the three farthest from its default (in decades), the likely typo.
+void check_step_count(const Config& c) {
+  const double steps = c.shear.strain / (c.shear.rate * c.integrator.dt);
+  if (steps >= 0.5 && steps <= static_cast<double>(kMaxSteps)) return;
+  const Config d;
+  const std::pair<const char*, double> cand[3] = {
+      {"shear.rate", std::abs(std::log10(c.shear.rate / d.shear.rate))},
+      {"shear.strain", std::abs(std::log10(c.shear.strain / d.shear.strain))},
+      {"integrator.dt", std::abs(std::log10(c.integrator.dt / d.integrator.dt))}};
+  const auto* worst = &cand[0];
+  for (const auto& k : cand)
+    if (k.second > worst->second) worst = &k;
+  const double v = worst == &cand[0] ? c.shear.rate : worst == &cand[1] ? c.shear.strain : c.integrator.dt;
+  fail(worst->first, fmt_double(v),
+       fmt::format("makes strain / (rate * dt) = {:.3g} steps (allowed: 1 to {:.0e} steps; strain = {}, rate "
+                   "= {}, dt = {})", steps, static_cast<double>(kMaxSteps), fmt_double(c.shear.strain),
+                   fmt_double(c.shear.rate), fmt_double(c.integrator.dt)));
+}
+
+// The memory a run needs (samples kept for the summary, particles and lists) against what the
+// machine has; refused before anything is written.
+void check_memory(const Config& c) {
+  const double samples = c.shear.strain / c.output.sample_every + 1.0;
+  const double need = samples * kBytesPerSample + static_cast<double>(c.system.N) * kBytesPerParticle;
+  const double have = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
+  if (!(have > 0) || need <= have) return;
+  const bool by_samples = samples * kBytesPerSample > static_cast<double>(c.system.N) * kBytesPerParticle;
+  if (by_samples)
+    fail("output.sample_every", fmt_double(c.output.sample_every),
+         fmt::format("keeps {:.3g} samples of strain {} in memory, about {:.3g} GB, more than this machine has "
+                     "({:.3g} GB; allowed: sample_every >= {:.3g} or a shorter shear.strain)",
+                     samples, fmt_double(c.shear.strain), samples * kBytesPerSample / 1e9, have / 1e9,
+                     c.shear.strain * kBytesPerSample / have));
+  fail("system.N", std::to_string(c.system.N),
+       fmt::format("needs about {:.3g} GB, more than this machine has ({:.3g} GB; allowed: N <= {:.3g})", need / 1e9,
+                   have / 1e9, have / kBytesPerParticle));
+}
+
+} // namespace
 
 void validate(const Config& c) {
   const auto& s = c.system;
@@ -175,8 +240,21 @@ void validate(const Config& c) {
   if (!(s.alpha >= 0.0)) fail("system.alpha", num(s.alpha), "is out of range (allowed: alpha >= 0)");
   if (!(s.phi > 0.0 && s.phi < 1.0))
     fail("system.phi", num(s.phi), "is out of range (allowed: 0 < phi < 1)");
-  if (!(s.radius_ratio >= 1.0))
-    fail("system.radius_ratio", num(s.radius_ratio), "is out of range (allowed: radius_ratio >= 1)");
+  if (!(s.alpha <= kMaxAlpha))
+    fail("system.alpha", num(s.alpha), fmt::format("is out of range (allowed: 0 <= alpha <= {})", kMaxAlpha));
+  if (!(s.radius_ratio >= 1.0 && s.radius_ratio <= kMaxRadiusRatio))
+    fail("system.radius_ratio", num(s.radius_ratio),
+         fmt::format("is out of range (allowed: 1 <= radius_ratio <= {})", kMaxRadiusRatio));
+  {
+    // Box side of Eq. 2-3; coordinates keep ~1e-8 absolute precision only up to L = 1e8.
+    const double rb = 0.5 * s.radius_ratio;
+    const double area = 0.5 * static_cast<double>(s.N) * (0.25 + rb * rb) * (M_PI + 4.0 * s.alpha);
+    const double L = std::sqrt(area / s.phi);
+    if (!(L <= kMaxBoxSide))
+      fail("system.phi", num(s.phi),
+           fmt::format("gives a box side L = {:.3g} (allowed: L <= {:g}; phi >= {:.3g} for N = {})", L,
+                       kMaxBoxSide, area / (kMaxBoxSide * kMaxBoxSide), s.N));
+  }
   if (s.seed < 0) fail("system.seed", std::to_string(s.seed), "is out of range (allowed: seed >= 0)");
   const auto& sh = c.shear;
   if (!(sh.rate > 0.0)) fail("shear.rate", num(sh.rate), "is out of range (allowed: rate > 0)");
@@ -196,6 +274,8 @@ void validate(const Config& c) {
     fail("output.sample_every", num(se),
          fmt::format("is shorter than one step (allowed: sample_every >= rate * dt = {})",
                      num(step_strain)));
+  check_step_count(c);
+  check_memory(c);
   if (!(c.output.checkpoint_every > 0.0))
     fail("output.checkpoint_every", num(c.output.checkpoint_every),
          "is out of range (allowed: checkpoint_every > 0 wall seconds)");

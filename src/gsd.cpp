@@ -97,6 +97,7 @@ std::vector<Chunk> frame_chunks(const GsdFrame& f) {
   c.push_back(chunk(LX, F64, n, 1, f.x));
   c.push_back(chunk(LY, F64, n, 1, f.y));
   c.push_back(chunk(LL, F64, 1, 1, std::vector<double>{L}));
+  c.push_back(chunk(LCRC, U32, 1, 1, std::vector<std::uint32_t>{log_crc(f.x, f.y, f.theta, L, g, f.strain)}));
   c.push_back(chunk(LGAMMA, F64, 1, 1, std::vector<double>{g}));
   c.push_back(chunk(LSTRAIN, F64, 1, 1, std::vector<double>{f.strain}));
   c.push_back(chunk(PN, U32, 1, 1, std::vector<std::uint32_t>{static_cast<std::uint32_t>(n)}));

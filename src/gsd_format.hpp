@@ -9,6 +9,7 @@
 #include <string>
 #include <unistd.h>
 #include <vector>
+#include <zlib.h>
 
 #include "shearjam/gsd.hpp"
 
@@ -37,13 +38,25 @@ inline const std::vector<std::string>& names() {
   static const std::vector<std::string> n = {
       "configuration/box",        "configuration/dimensions", "configuration/step",
       "log/particles/shearjam/theta", "log/particles/shearjam/x", "log/particles/shearjam/y",
-      "log/shearjam/L",           "log/shearjam/lees_edwards_offset", "log/shearjam/strain",
+      "log/shearjam/L",           "log/shearjam/crc32",       "log/shearjam/lees_edwards_offset",
+      "log/shearjam/strain",
       "particles/N",              "particles/orientation",    "particles/position",
       "particles/type_shapes",    "particles/typeid",         "particles/types"};
   return n;
 }
+// CRC-32 (zlib) of the exact state in log/: the bytes of x, y, theta, then L, offset, strain.
+inline std::uint32_t log_crc(const std::vector<double>& x, const std::vector<double>& y,
+                             const std::vector<double>& theta, double L, double gamma, double strain) {
+  uLong c = crc32(0L, Z_NULL, 0);
+  for (const auto* v : {&x, &y, &theta})
+    c = crc32(c, reinterpret_cast<const Bytef*>(v->data()), static_cast<uInt>(v->size() * sizeof(double)));
+  const double tail[3] = {L, gamma, strain};
+  c = crc32(c, reinterpret_cast<const Bytef*>(tail), sizeof tail);
+  return static_cast<std::uint32_t>(c);
+}
+
 enum Id : std::uint16_t {
-  BOX, DIM, STEP, LTHETA, LX, LY, LL, LGAMMA, LSTRAIN, PN, ORIENT, POS, SHAPES, TYPEID, TYPES,
+  BOX, DIM, STEP, LTHETA, LX, LY, LL, LCRC, LGAMMA, LSTRAIN, PN, ORIENT, POS, SHAPES, TYPEID, TYPES,
   NIDS
 };
 

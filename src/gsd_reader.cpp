@@ -13,6 +13,7 @@
 
 #include "gsd_format.hpp"
 #include "shearjam/box.hpp"
+#include "shearjam/config.hpp"
 
 namespace shearjam {
 using namespace gsd_format;
@@ -28,10 +29,12 @@ struct Reader {
   std::uint64_t size = 0;
 
   explicit Reader(const std::string& p) : path(p) {
-    fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC);
+    // O_NONBLOCK: opening a FIFO must not hang; anything but a regular file is refused.
+    fd = ::open(p.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
     if (fd < 0) io_fail("cannot open", p);
     struct stat sb {};
     if (::fstat(fd, &sb) != 0) io_fail("cannot stat", p);
+    if (!S_ISREG(sb.st_mode)) bad("is not a regular file");
     size = static_cast<std::uint64_t>(sb.st_size);
     if (size < kHeaderSize) bad("shorter than a GSD header");
     pread_all(fd, &h, sizeof h, 0, p);
@@ -130,6 +133,12 @@ GsdFrame read_gsd_frame(const std::string& path, std::int64_t index) {
   f.x = r.read<double>(fr, "log/particles/shearjam/x", F64, n, 1, false);
   f.y = r.read<double>(fr, "log/particles/shearjam/y", F64, n, 1, false);
   f.theta = r.read<double>(fr, "log/particles/shearjam/theta", F64, n, 1, false);
+  if (!f.x.empty() && !f.y.empty() && !f.theta.empty()) {
+    // shearjam's own file: the exact state carries a CRC (files before 0.3 have none)
+    const auto crc = r.read<std::uint32_t>(fr, "log/shearjam/crc32", U32, 1, 1, false);
+    if (!crc.empty() && crc[0] != log_crc(f.x, f.y, f.theta, f.L, f.gamma, f.strain))
+      r.bad(fmt::format("frame {}: the exact state (log/ chunks) fails its CRC-32: the file is damaged", fr));
+  }
   if (f.x.empty() || f.y.empty() || f.theta.empty()) {
     // Another writer's file: convert the centred single-precision HOOMD chunks.
     const auto pos = r.read<float>(fr, "particles/position", F32, n, 3);
@@ -145,6 +154,15 @@ GsdFrame read_gsd_frame(const std::string& path, std::int64_t index) {
       f.y[i] = y;
       if (!q.empty()) f.theta[i] = 2.0 * std::atan2(q[4 * i + 3], q[4 * i]);
     }
+  }
+  // Values no configuration can hold: refused here rather than crashing whoever reads them.
+  if (!(std::isfinite(f.L) && f.L > 0 && f.L <= kMaxBoxSide))
+    r.bad(fmt::format("frame {}: box side {} is not a positive finite number (<= {:g})", fr, f.L, kMaxBoxSide));
+  if (!std::isfinite(f.gamma) || !std::isfinite(f.strain))
+    r.bad(fmt::format("frame {}: the Lees-Edwards offset or strain is not finite", fr));
+  for (std::size_t i = 0; i < n; ++i) {
+    const char* bad_coord = !std::isfinite(f.x[i]) ? "x" : !std::isfinite(f.y[i]) ? "y" : !std::isfinite(f.theta[i]) ? "theta" : nullptr;
+    if (bad_coord) r.bad(fmt::format("frame {}: particle {} has a non-finite {}", fr, i, bad_coord));
   }
   const auto shapes = r.read<char>(fr, "particles/type_shapes", I8, 0, 0, false);
   const Entry* se = r.find(fr, "particles/type_shapes");
@@ -166,6 +184,8 @@ GsdFrame read_gsd_frame(const std::string& path, std::int64_t index) {
       } catch (const nlohmann::json::exception&) {
         r.bad(fmt::format("particles/type_shapes: type {} is not a valid shape", t));
       }
+      if (!(std::isfinite(f.type_R.back()) && f.type_R.back() > 0 && std::isfinite(f.type_a.back())))
+        r.bad(fmt::format("particles/type_shapes: type {} has a radius or spine that is not a positive finite number", t));
     }
   }
   return f;

@@ -17,6 +17,16 @@ std::string hms(double s) {
 }
 } // namespace
 
+// A progress line that cannot be written (terminal closed, reader of a pipe gone: EPIPE with
+// SIGPIPE ignored) is dropped, and so is every later one: a run never stops for its output.
+void Progress::emit(const std::string& text) {
+  if (broken_) return;
+  if (std::fputs(text.c_str(), out_) < 0 || std::fflush(out_) != 0) {
+    broken_ = true;
+    std::clearerr(out_);
+  }
+}
+
 void Progress::update(double strain, double total, long long steps, double pressure) {
   if (quiet_) return;
   const auto now = std::chrono::steady_clock::now();
@@ -29,16 +39,14 @@ void Progress::update(double strain, double total, long long steps, double press
   const double eta = done > 0 ? el * (total - strain) / done : -1.0;
   const auto line = fmt::format("strain {:.4f} / {:.4f} ({:5.1f}%)  {:.0f} steps/s  ETA {}  p = {:.4e}",
                                 strain, total, 100.0 * strain / total, sps, hms(eta), pressure);
-  if (tty_) fmt::print(out_, "\r{}\x1b[K", line);
-  else fmt::print(out_, "{}\n", line);
-  std::fflush(out_);
+  emit(tty_ ? fmt::format("\r{}\x1b[K", line) : line + "\n");
 }
 
 void Progress::finish(double strain, double total, long long steps) {
   if (quiet_) return;
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-  fmt::print(out_, "{}done: strain {:.4f} / {:.4f}, {} steps in {:.1f} s ({:.0f} steps/s)\n",
-             tty_ ? "\r\x1b[K" : "", strain, total, steps, el, el > 0 ? static_cast<double>(steps) / el : 0.0);
+  emit(fmt::format("{}done: strain {:.4f} / {:.4f}, {} steps in {:.1f} s ({:.0f} steps/s)\n",
+                   tty_ ? "\r\x1b[K" : "", strain, total, steps, el, el > 0 ? static_cast<double>(steps) / el : 0.0));
 }
 
 } // namespace shearjam

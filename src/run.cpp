@@ -9,6 +9,7 @@
 #include "shearjam/angle_histogram.hpp"
 #include "shearjam/atomic_file.hpp"
 #include "shearjam/checkpoint.hpp"
+#include "shearjam/dir_lock.hpp"
 #include "shearjam/gsd.hpp"
 #include "shearjam/progress.hpp"
 #include "shearjam/simulation.hpp"
@@ -58,6 +59,9 @@ RunResult run(const Config& c, const RunOptions& opt) {
   const fs::path dir = opt.out_dir.empty() ? fs::path(c.output.dir) : fs::path(opt.out_dir);
   const fs::path ckpt = dir / "checkpoint.bin", traj_path = dir / "trajectory.gsd";
   check_out_dir(dir);
+  // One process per run directory: a second run, resume or extension refuses while one is live.
+  std::optional<DirLock> lock;
+  if (fs::is_directory(dir)) lock.emplace(dir, "run");
   const double rate = c.shear.rate, dt = c.integrator.dt;
   const std::int64_t total = steps_for(c.shear.strain, rate, dt);
   const std::int64_t every = steps_for(c.output.sample_every, rate, dt);
@@ -137,6 +141,12 @@ RunResult run(const Config& c, const RunOptions& opt) {
     }
     sys.emplace(c); // placement or init.from: may fail with ConfigError/PlacementError
     fs::create_directories(dir);
+    if (!lock) { // a new directory: lock it, then make sure no other run appeared meanwhile
+      lock.emplace(dir, "run");
+      if (holds_run(dir) && !opt.force)
+        throw ConfigError(fmt::format("--out {}: directory already holds a run (use --resume to continue it "
+                                      "or --force to replace it)", dir.string()));
+    }
     for (const char* f : kRunFiles) fs::remove(dir / f);
     write_file_atomic((dir / "config.toml").string(), to_toml(c));
     if (traj_every > 0) traj = GsdWriter::create(traj_path.string());

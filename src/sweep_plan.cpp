@@ -4,6 +4,7 @@
 #include <cmath>
 #include <fmt/format.h>
 #include <map>
+#include <set>
 #include <sstream>
 #include <toml++/toml.h>
 
@@ -65,11 +66,21 @@ std::vector<AxisValue> axis_values(const std::string& key, const toml::node& n) 
       if (k.str() != "start" && k.str() != "stop" && k.str() != "step")
         throw ConfigError(fmt::format("sweep: \"{}\" range has unknown key {} (allowed: start, stop, step)", key, k.str()));
     const double start = get("start"), stop = get("stop"), step = get("step");
+    // all three integers (a range of seeds): integer values
+    const bool integers = t->get("start")->is_integer() && t->get("stop")->is_integer() && t->get("step")->is_integer();
     if (!(step > 0) || !std::isfinite(start) || !std::isfinite(stop))
       throw ConfigError(fmt::format("sweep: \"{}\" range step = {} (allowed: step > 0, finite start and stop)", key, step));
-    const long n_steps = std::lround(std::floor((stop - start) / step + 1e-9));
-    if (n_steps > 100000) throw ConfigError(fmt::format("sweep: \"{}\" range has more than 100000 values", key));
+    const double n_values = std::floor((stop - start) / step + 1e-9) + 1;
+    if (n_values > static_cast<double>(kMaxSweepPoints))
+      throw ConfigError(fmt::format("sweep: \"{}\" range has {:.3g} values (allowed: at most {})", key, n_values,
+                                    kMaxSweepPoints));
+    const long n_steps = std::lround(n_values) - 1;
     for (long k = 0; k <= n_steps; ++k) {
+      if (integers) {
+        const toml::value<std::int64_t> node(std::llround(start) + k * std::llround(step));
+        out.push_back({literal_of(node), label_of(name, node)});
+        continue;
+      }
       // 12 significant digits: 0.80 + 3 * 0.01 is 0.83, not 0.8300000000000001
       const double v = std::stod(fmt::format("{:.12g}", start + static_cast<double>(k) * step));
       toml::value<double> node(v);
@@ -169,6 +180,12 @@ SweepPlan parse_sweep_plan(const std::string& text, const std::string& source) {
     values = vals;
   }
   const auto followers = followers_of(follow, plan.axes, values);
+  // The number of points before any is built: a plan of 10^9 points is refused at once.
+  double count = 1;
+  for (const auto& v : values) count *= static_cast<double>(v.size());
+  if (count > static_cast<double>(kMaxSweepPoints))
+    throw ConfigError(fmt::format("sweep: the axes give {:.3g} points (allowed: at most {}; split the plan)", count,
+                                  kMaxSweepPoints));
   tbl.erase("sweep");
   if (const auto* init = tbl["init"].as_table())
     if (const auto* from = init->get("from"); from && from->is_string() && from->as_string()->get() == "previous") {
@@ -206,11 +223,11 @@ SweepPlan parse_sweep_plan(const std::string& text, const std::string& source) {
       idx[a] = 0;
     }
   }
-  for (std::size_t i = 0; i < plan.points.size(); ++i)
-    for (std::size_t j = i + 1; j < plan.points.size(); ++j)
-      if (plan.points[i].name == plan.points[j].name)
-        throw ConfigError(fmt::format("sweep: two points share the directory {} (values that differ only "
-                                      "beyond the name's precision)", plan.points[i].name));
+  std::set<std::string> names;
+  for (const auto& pt : plan.points)
+    if (!names.insert(pt.name).second)
+      throw ConfigError(fmt::format("sweep: two points share the directory {} (values that differ only "
+                                    "beyond the name's precision)", pt.name));
   if (plan.init_previous) {
     // Within each group equal in every axis but the rate (and the keys that follow the rate),
     // each point starts from the final configuration of the next higher rate.

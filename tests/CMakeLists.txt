@@ -67,6 +67,14 @@ add_test(NAME cli.analyze
           bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_analyze.sh ${CMAKE_CURRENT_BINARY_DIR}/cli-analyze)
 set_tests_properties(cli.analyze PROPERTIES LABELS cli)
 
+# The committed studies: the cheapest point of each re-run from its config.toml equals its
+# committed summary.json (bit for bit at the same engine version).
+add_test(NAME cli.studies
+  COMMAND ${CMAKE_COMMAND} -E env SHEARJAM=$<TARGET_FILE:shearjam>
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_studies.sh ${CMAKE_CURRENT_BINARY_DIR}/cli-studies
+          ${CMAKE_SOURCE_DIR}/studies)
+set_tests_properties(cli.studies PROPERTIES LABELS cli)
+
 # Sweeps: local pool and mpirun -np 2, interruption and restart, bad plans, [init] previous.
 add_test(NAME cli.sweep
   COMMAND ${CMAKE_COMMAND} -E env SHEARJAM=$<TARGET_FILE:shearjam>

@@ -15,6 +15,18 @@ class ConfigError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// Documented limits (README, Running): a run of more steps than kMaxSteps (months at 10^6
+// steps/s) is a typo; the box side is bounded so that coordinates keep ~1e-8 precision.
+inline constexpr std::int64_t kMaxSteps = 10'000'000'000'000; // 1e13
+inline constexpr double kMaxBoxSide = 1e8;
+inline constexpr double kMaxAlpha = 1000.0;
+inline constexpr double kMaxRadiusRatio = 100.0;
+// Memory estimate of a run (bytes): a sample is kept in memory, in the checkpoint buffer and as
+// a time-series row (~30 + 30 + 40 doubles, with headroom); a particle's state, mobility, cell
+// and neighbour-list entries take well under 1 kB.
+inline constexpr double kBytesPerSample = 1024.0;
+inline constexpr double kBytesPerParticle = 1024.0;
+
 struct SystemConfig {
   std::int64_t N = 1024;     // particles, >= 1; even unless radius_ratio == 1
   double alpha = 4.0;        // asphericity A/R, >= 0

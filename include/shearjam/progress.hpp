@@ -2,6 +2,7 @@
 // Progress reporting for long runs: a live line on a terminal, plain log lines otherwise.
 #include <chrono>
 #include <cstdio>
+#include <string>
 
 namespace shearjam {
 
@@ -16,8 +17,9 @@ public:
   void finish(double strain, double total, long long steps_done);
 
 private:
+  void emit(const std::string& text);
   std::FILE* out_;
-  bool quiet_, tty_;
+  bool quiet_, tty_, broken_ = false;
   double start_;
   std::chrono::steady_clock::time_point t0_, last_;
 };

@@ -12,6 +12,9 @@
 
 namespace shearjam {
 
+// Largest plan (points, and values of one range axis); more is refused before anything is built.
+inline constexpr long kMaxSweepPoints = 100000;
+
 struct SweepPoint {
   std::string name;                   // relative run directory
   std::vector<std::string> overrides; // section.key=value of this point's axis values

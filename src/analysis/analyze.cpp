@@ -13,6 +13,7 @@
 #include "shearjam/analysis/runs.hpp"
 #include "shearjam/atomic_file.hpp"
 #include "shearjam/config.hpp"
+#include "shearjam/dir_lock.hpp"
 #include "shearjam/figures_script.hpp"
 
 namespace fs = std::filesystem;
@@ -35,11 +36,24 @@ AnalyzeReport analyze(const AnalyzeOptions& opt) {
   AnalyzeReport rep;
   const Collection col = collect_runs(opt.inputs);
   rep.warnings = col.warnings;
+  if (col.runs.empty()) {
+    std::string why;
+    for (const auto& w : col.warnings) why += "; " + w;
+    throw ConfigError(fmt::format("analyze: no finished run (summary.json) under the given directories{}; "
+                                  "nothing written", why));
+  }
   const auto points = combine_runs(col.runs);
   rep.runs = col.runs.size();
   rep.points = points.size();
   const fs::path out(opt.out);
   fs::create_directories(out);
+  const DirLock lock(out, "analyze");
+  // The folder is rewritten as a whole: figures of an earlier analysis go first (also with
+  // --no-figures), so the directory shows only what these data allow.
+  for (const auto& e : fs::directory_iterator(out)) {
+    const auto name = e.path().filename().string();
+    if (name.starts_with("fig_") && (name.ends_with(".png") || name.ends_with(".pdf"))) fs::remove(e.path());
+  }
   write_file_atomic((out / "runs.csv").string(), runs_csv(col.runs));
   write_file_atomic((out / "points.csv").string(), points_csv(points));
   nlohmann::json fits = analyze_points(points, cfg);
@@ -50,17 +64,13 @@ AnalyzeReport analyze(const AnalyzeOptions& opt) {
                     {"phi_J", {{"min_significance", cfg.min_significance}}},
                     {"bootstrap", cfg.bootstrap}};
   write_file_atomic((out / "fits.json").string(), fits.dump(2) + "\n");
+  rep.fits = fits;
   auto report = [&] {
     write_file_atomic((out / "report.md").string(), report_markdown(opt.inputs, rep.runs, points, fits, rep.figures));
   };
-  if (!opt.figures || col.runs.empty()) {
+  if (!opt.figures) {
     report();
     return rep;
-  }
-  // Remove figures of an earlier analysis so the directory shows what the data now allow.
-  for (const auto& e : fs::directory_iterator(out)) {
-    const auto name = e.path().filename().string();
-    if (name.starts_with("fig_") && (name.ends_with(".png") || name.ends_with(".pdf"))) fs::remove(e.path());
   }
   const fs::path script = out / ".figures.py";
   write_file_atomic(script.string(), kFiguresScript);

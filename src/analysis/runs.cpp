@@ -1,5 +1,7 @@
 #include "shearjam/analysis/runs.hpp"
 
+#include "shearjam/config.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -35,9 +37,16 @@ std::string read_summary(const fs::path& dir, RunRecord& r) {
     const auto& sys = j.at("config").at("system");
     r.alpha = sys.at("alpha").get<double>();
     r.phi = sys.at("phi").get<double>();
+    if (!sys.at("N").is_number_integer() || sys["N"].get<long long>() < 1 || sys["N"].get<long long>() > 2147483647)
+      return fmt::format("summary.json has config.system.N = {} (allowed: an integer 1 to 2147483647)", sys["N"].dump());
     r.N = sys.at("N").get<long long>();
     r.seed = sys.value("seed", 0LL);
     r.rate = j.at("config").at("shear").at("rate").get<double>();
+    if (!(std::isfinite(r.rate) && r.rate > 0))
+      return fmt::format("summary.json has config.shear.rate = {} (allowed: > 0)", r.rate);
+    if (!(std::isfinite(r.alpha) && r.alpha >= 0))
+      return fmt::format("summary.json has config.system.alpha = {} (allowed: >= 0)", r.alpha);
+    if (!(r.phi > 0 && r.phi < 1)) return fmt::format("summary.json has config.system.phi = {} (allowed: 0 < phi < 1)", r.phi);
     const auto& st = j.at("strain");
     r.strain_averaged = st.at("samples").get<double>() * st.at("sample_every").get<double>();
     for (const auto& [k, v] : j.at("observables").items()) {
@@ -100,11 +109,15 @@ Collection collect_runs(const std::vector<std::string>& args) {
   for (const auto& a : args) {
     if (a.find_first_of("*?[") != std::string::npos) {
       glob_t g{};
-      if (::glob(a.c_str(), 0, nullptr, &g) == 0)
+      const bool any = ::glob(a.c_str(), 0, nullptr, &g) == 0;
+      if (any)
         for (std::size_t i = 0; i < g.gl_pathc; ++i) scan(g.gl_pathv[i], c, seen);
-      else c.warnings.push_back(fmt::format("{}: matches nothing", a));
       ::globfree(&g);
+      if (!any) throw ConfigError(fmt::format("analyze: {} matches nothing (a typo?); nothing written", a));
     } else {
+      std::error_code ec;
+      if (!fs::is_directory(a, ec))
+        throw ConfigError(fmt::format("analyze: {} is not a directory (a typo?); nothing written", a));
       scan(a, c, seen);
     }
   }

@@ -9,4 +9,5 @@ cd "$work"
 py=/usr/bin/python3
 fail() { echo "FAIL: $*" >&2; exit 1; }
 # Names, sizes, mtimes and content of every file in a directory: "nothing changed" checks.
-fingerprint() { (cd "$1" && find . -type f -printf '%p %s %T@\n' | sort && cat ./* | md5sum); }
+# .shearjam.lock is left out: it names the last process that locked the directory, not a result.
+fingerprint() { (cd "$1" && find . -type f ! -name .shearjam.lock -printf '%p %s %T@\n' | sort && cat ./* | md5sum); }

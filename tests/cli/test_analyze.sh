@@ -82,7 +82,15 @@ PY
 printf '[scaling]\norder = 12\n' > bad.toml
 set +e; "$SHEARJAM" analyze runs --out out2 --config bad.toml 2> err.txt; rc=$?; set -e
 [ $rc -eq 2 ] && grep -q 'scaling.order must be in 0..8' err.txt || fail "bad config: $rc $(cat err.txt)"
+# zero runs and a typo are errors that write nothing; an earlier analysis stays as it was
 mkdir -p empty
-"$SHEARJAM" analyze empty --out out3 > /dev/null 2>&1 || fail "empty input"
-[ -s out3/fits.json ] || fail "empty input wrote no fits.json"
+set +e; "$SHEARJAM" analyze empty --out out3 2> err.txt; rc=$?; set -e
+[ $rc -eq 2 ] && grep -q 'no finished run' err.txt && [ ! -e out3 ] || fail "empty input: $rc $(cat err.txt)"
+before=$(fingerprint out)
+for typo in /nonexistnt_typo 'runs/nothing*'; do
+  set +e; "$SHEARJAM" analyze "$typo" --out out 2> err.txt; rc=$?; set -e
+  [ $rc -eq 2 ] && [ "$(wc -l < err.txt)" -eq 1 ] && grep -q "$typo.*nothing written" err.txt \
+    || fail "typo $typo: $rc $(cat err.txt)"
+done
+[ "$(fingerprint out)" = "$before" ] || fail "a typo changed the earlier analysis"
 echo "analyze: all checks passed"

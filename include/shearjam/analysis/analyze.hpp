@@ -1,10 +1,12 @@
 #pragma once
 // `shearjam analyze RUN_DIR_OR_GLOB... --out OUT [--config analysis.toml] [--bootstrap N]`:
-// runs.csv, points.csv, fits.json and the figures (fig_*.png and .pdf, drawn by the embedded
+// runs.csv, points.csv, fits.json, report.md and the figures (fig_*.png and .pdf, drawn by the embedded
 // scripts/figures.py with Debian's python3-matplotlib).
 #include <cstdio>
 #include <string>
 #include <vector>
+
+#include <nlohmann/json.hpp>
 
 namespace shearjam {
 
@@ -20,6 +22,7 @@ struct AnalyzeOptions {
 struct AnalyzeReport {
   std::size_t runs = 0, points = 0;
   std::vector<std::string> warnings, figures;
+  nlohmann::json fits; // as written to fits.json
 };
 
 // Throws ConfigError for bad options or analysis config, std::runtime_error for I/O or a

@@ -1,0 +1,62 @@
+#!/usr/bin/python3
+"""Helpers of test_studies.sh.
+pick STUDY: prints the run directory of the cheapest finished point (fewest particle-steps)
+  that starts from a random configuration (init.from empty), so it needs no other point.
+compare COMMITTED RERUN VERSION: exits 1 unless every observable and contact-angle array of the
+  re-run equals the committed one exactly (same engine version) or, for another version, every
+  observable mean lies within 4 combined errors (a changed trajectory is an independent-ish
+  sample of the same state point)."""
+import glob
+import json
+import math
+import os
+import sys
+
+
+def pick(study):
+    best = None
+    for f in glob.glob(os.path.join(study, "runs*", "**", "summary.json"), recursive=True):
+        s = json.load(open(f))
+        if s["config"]["init"]["from"]:
+            continue
+        cost = s["performance"]["steps"] * s["config"]["system"]["N"]
+        if best is None or cost < best[0]:
+            best = (cost, os.path.dirname(f))
+    if best is None:
+        sys.exit(1)
+    print(best[1])
+
+
+def compare(committed, rerun, version):
+    a, b = json.load(open(committed)), json.load(open(rerun))
+    same = a["version"] == version.split()[-1]
+    bad = []
+    for k, x in a["observables"].items():
+        y = b["observables"].get(k)
+        if y is None:
+            bad.append(f"{k}: missing in the re-run")
+        elif same and x != y:
+            bad.append(f"{k}: {x} != {y}")
+        elif not same and x["mean"] is not None:
+            e = math.hypot(x["err"] or 0, y["err"] or 0)
+            if abs(x["mean"] - y["mean"]) > 4 * e:
+                bad.append(f"{k}: {x['mean']} vs {y['mean']} (> 4 x {e:.3g})")
+    if same:
+        for k in ("P", "R", "P_small", "P_big"):
+            if a.get("contact_angle", {}).get(k) != b.get("contact_angle", {}).get(k):
+                bad.append(f"contact_angle.{k} differs")
+        if a["strain"] != b["strain"]:
+            bad.append(f"strain: {a['strain']} != {b['strain']}")
+    for line in bad:
+        print(line, file=sys.stderr)
+    print(f"{rerun}: {len(a['observables'])} observables, "
+          f"{'bit for bit (version ' + a['version'] + ')' if same else 'within 4 errors (versions differ)'}: "
+          f"{'ok' if not bad else str(len(bad)) + ' differ'}")
+    sys.exit(1 if bad else 0)
+
+
+if __name__ == "__main__":
+    if sys.argv[1] == "pick":
+        pick(sys.argv[2])
+    else:
+        compare(*sys.argv[2:5])
