@@ -75,6 +75,13 @@ add_test(NAME cli.studies
           ${CMAKE_SOURCE_DIR}/studies)
 set_tests_properties(cli.studies PROPERTIES LABELS cli)
 
+# The hostile probe's cases (issue 14): disk full (tmpfs in a private mount namespace), locks,
+# SIGHUP and closed stderr, damaged GSD files, absurd input.
+add_test(NAME cli.hostile
+  COMMAND ${CMAKE_COMMAND} -E env SHEARJAM=$<TARGET_FILE:shearjam>
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_hostile.sh ${CMAKE_CURRENT_BINARY_DIR}/cli-hostile)
+set_tests_properties(cli.hostile PROPERTIES LABELS cli RUN_SERIAL TRUE)
+
 # Sweeps: local pool and mpirun -np 2, interruption and restart, bad plans, [init] previous.
 add_test(NAME cli.sweep
   COMMAND ${CMAKE_COMMAND} -E env SHEARJAM=$<TARGET_FILE:shearjam>

@@ -3,9 +3,10 @@
 pick STUDY: prints the run directory of the cheapest finished point (fewest particle-steps)
   that starts from a random configuration (init.from empty), so it needs no other point.
 compare COMMITTED RERUN VERSION: exits 1 unless every observable and contact-angle array of the
-  re-run equals the committed one exactly (same engine version) or, for another version, every
-  observable mean lies within 4 combined errors (a changed trajectory is an independent-ish
-  sample of the same state point)."""
+  re-run equals the committed one exactly (same major.minor version: the minor version changes
+  whenever the engine's numbers change, patch releases keep them) or, for another version,
+  every observable mean lies within 4 combined errors (a changed trajectory is an
+  independent-ish sample of the same state point)."""
 import glob
 import json
 import math
@@ -29,7 +30,8 @@ def pick(study):
 
 def compare(committed, rerun, version):
     a, b = json.load(open(committed)), json.load(open(rerun))
-    same = a["version"] == version.split()[-1]
+    minor = lambda v: v.split(".")[:2]
+    same = minor(a["version"]) == minor(version.split()[-1])
     bad = []
     for k, x in a["observables"].items():
         y = b["observables"].get(k)
@@ -50,7 +52,7 @@ def compare(committed, rerun, version):
     for line in bad:
         print(line, file=sys.stderr)
     print(f"{rerun}: {len(a['observables'])} observables, "
-          f"{'bit for bit (version ' + a['version'] + ')' if same else 'within 4 errors (versions differ)'}: "
+          f"{'bit for bit (versions ' + a['version'] + ', ' + version.split()[-1] + ')' if same else 'within 4 errors (versions differ)'}: "
           f"{'ok' if not bad else str(len(bad)) + ' differ'}")
     sys.exit(1 if bad else 0)
 
