@@ -68,7 +68,12 @@ def val(r, k):
 def save(fig, name):
     fig.tight_layout()
     for ext in ("png", "pdf"):
-        fig.savefig(os.path.join(out, f"fig_{name}.{ext}"), dpi=200)
+        path = os.path.join(out, f"fig_{name}.{ext}")
+        try:
+            fig.savefig(path, dpi=200)
+        except OSError as e:  # a full disk or quota: one line, not a traceback
+            print(f"figures: cannot write {path}: {e.strerror}", file=sys.stderr)
+            sys.exit(1)
     plt.close(fig)
     made.append(name)
 
@@ -78,10 +83,12 @@ def tag(a):
 
 
 alphas = sorted({r["alpha"] for r in points})
-phi_j = {}  # alpha -> phi_J (from p, power law; else quadratic)
+phi_j = {}  # alpha -> phi_J (from p, power law; else quadratic; else the one Z_J used)
 for e in fits.get("phi_J", []):
     if e["quantity"] == "p" and (e["method"] == "power" or e["alpha"] not in phi_j):
         phi_j[e["alpha"]] = e["phi_J"]
+for e in fits.get("Z_J", []):  # a phi_J given in the analysis config, or from the scaling fit
+    phi_j.setdefault(e["alpha"], e["phi_J"])
 
 
 def by(rows, key):

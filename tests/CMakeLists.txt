@@ -67,6 +67,13 @@ add_test(NAME cli.analyze
           bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_analyze.sh ${CMAKE_CURRENT_BINARY_DIR}/cli-analyze)
 set_tests_properties(cli.analyze PROPERTIES LABELS cli)
 
+# Golden summaries of two fixed short runs, compared exactly.
+add_test(NAME cli.golden
+  COMMAND ${CMAKE_COMMAND} -E env SHEARJAM=$<TARGET_FILE:shearjam>
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_golden.sh ${CMAKE_CURRENT_BINARY_DIR}/cli-golden
+          ${CMAKE_CURRENT_SOURCE_DIR}/golden)
+set_tests_properties(cli.golden PROPERTIES LABELS cli)
+
 # The committed studies: the cheapest point of each re-run from its config.toml equals its
 # committed summary.json (bit for bit at the same engine version).
 add_test(NAME cli.studies

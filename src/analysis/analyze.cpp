@@ -62,6 +62,7 @@ AnalyzeReport analyze(const AnalyzeOptions& opt) {
                                  {"phi_max", cfg.phi_max}, {"rate_max", cfg.scaling_rate_max},
                                  {"order", cfg.order}, {"collapse_rate_max", cfg.collapse_rate_max}}},
                     {"phi_J", {{"min_significance", cfg.min_significance}}},
+                    {"Z_J", {{"alpha", cfg.zj_alpha}, {"phi_J", cfg.zj_phi}, {"phi_J_err", cfg.zj_phi_err}}},
                     {"bootstrap", cfg.bootstrap}};
   write_file_atomic((out / "fits.json").string(), fits.dump(2) + "\n");
   rep.fits = fits;

@@ -78,8 +78,8 @@ AnalysisConfig parse_analysis_config(const std::string& text, const std::string&
   for (auto&& [sk, sv] : t) {
     const std::string sec(sk.str());
     const toml::table* st = sv.as_table();
-    if (!st || (sec != "herschel_bulkley" && sec != "scaling" && sec != "phi_J"))
-      throw ConfigError(fmt::format("analysis config: unknown section [{}] (allowed: herschel_bulkley, phi_J, scaling)", sec));
+    if (!st || (sec != "herschel_bulkley" && sec != "scaling" && sec != "phi_J" && sec != "Z_J"))
+      throw ConfigError(fmt::format("analysis config: unknown section [{}] (allowed: herschel_bulkley, phi_J, scaling, Z_J)", sec));
     for (auto&& [kk, kv] : *st) {
       const std::string key = sec + "." + std::string(kk.str());
       if (key == "herschel_bulkley.rate_max") c.hb_rate_max = number(kv, key);
@@ -90,13 +90,20 @@ AnalysisConfig parse_analysis_config(const std::string& text, const std::string&
       else if (key == "scaling.order") c.order = static_cast<int>(number(kv, key));
       else if (key == "scaling.collapse_rate_max") c.collapse_rate_max = number(kv, key);
       else if (key == "phi_J.min_significance") c.min_significance = number(kv, key);
+      else if (key == "Z_J.alpha") c.zj_alpha = numbers(kv, key);
+      else if (key == "Z_J.phi_J") c.zj_phi = numbers(kv, key);
+      else if (key == "Z_J.phi_J_err") c.zj_phi_err = numbers(kv, key);
       else
         throw ConfigError(fmt::format("analysis config: unknown key {} (allowed: herschel_bulkley.rate_max, "
-                                      "phi_J.min_significance, scaling.alpha, phi_min, phi_max, rate_max, order, collapse_rate_max)", key));
+                                      "phi_J.min_significance, Z_J.alpha, Z_J.phi_J, Z_J.phi_J_err, scaling.alpha, phi_min, phi_max, rate_max, order, collapse_rate_max)", key));
     }
   }
   if (!(c.hb_rate_max > 0)) throw ConfigError("analysis config: herschel_bulkley.rate_max must be > 0");
   if (!(c.phi_min < c.phi_max)) throw ConfigError("analysis config: scaling.phi_min must be < scaling.phi_max");
+  if (c.zj_phi.size() != c.zj_alpha.size() || (!c.zj_phi_err.empty() && c.zj_phi_err.size() != c.zj_alpha.size()))
+    throw ConfigError("analysis config: Z_J.alpha, Z_J.phi_J (and Z_J.phi_J_err) must be lists of the same length");
+  for (double v : c.zj_phi)
+    if (!(v > 0 && v < 1)) throw ConfigError("analysis config: Z_J.phi_J values must lie in (0, 1)");
   if (!(c.min_significance >= 0))
     throw ConfigError("analysis config: phi_J.min_significance must be >= 0 (yield stresses below that many errors stay out)");
   if (c.order < 0 || c.order > 8) throw ConfigError("analysis config: scaling.order must be in 0..8");
@@ -294,10 +301,16 @@ void z_j_at(const Group& g, double rate, int rank, double pj, double pj_err, con
   }
 }
 
-void z_j(const Group& g, nlohmann::json& out) {
+void z_j(const Group& g, const AnalysisConfig& cfg, nlohmann::json& out) {
   double pj = 0, pj_err = 0;
   std::string source;
-  if (!phi_j_of(g, out, pj, pj_err, source)) return;
+  bool known = false;
+  for (std::size_t k = 0; k < cfg.zj_alpha.size(); ++k)
+    if (in_list(g.alpha, {cfg.zj_alpha[k]})) {
+      pj = cfg.zj_phi[k], pj_err = cfg.zj_phi_err.empty() ? 0.0 : cfg.zj_phi_err[k], source = "config";
+      known = true;
+    }
+  if (!known && !phi_j_of(g, out, pj, pj_err, source)) return;
   std::vector<double> rates;
   for (const auto* s : g.pts)
     if (has(s, "Z_no_rattlers") && std::find(rates.begin(), rates.end(), s->rate) == rates.end()) rates.push_back(s->rate);
@@ -324,7 +337,7 @@ nlohmann::json analyze_points(const std::vector<StatePoint>& points, const Analy
   for (const auto& [key, g] : groups) {
     for (const char* quantity : {"p", "sigma"}) herschel_bulkley_and_phi_j(g, quantity, cfg, out);
     if (in_list(g.alpha, cfg.scaling_alpha)) scaling_and_collapse(g, cfg, out);
-    z_j(g, out);
+    z_j(g, cfg, out);
   }
   return out;
 }

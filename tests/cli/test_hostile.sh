@@ -32,7 +32,7 @@ echo $? > "rc-$size.txt"
 cp -a "$mnt/r" "kept-$size"
 SH
 mode=tmpfs
-for size in 300k 700k 2m; do
+for size in 300k 900k 2m; do  # 900k: the checkpoint write is the one that fails
   if ! unshare -m bash full.sh "$PWD/mnt-$size" "$size" 2> /dev/null &&
      ! unshare -rm bash full.sh "$PWD/mnt-$size" "$size" 2> /dev/null; then
     mode=ulimit

@@ -255,3 +255,32 @@ TEST(PhiJ, SystemSizesAreFittedSeparately) {
   EXPECT_EQ(power, 2);
   for (const auto& e : fits["herschel_bulkley"]) EXPECT_EQ(e["points"], 7) << e.dump(); // 7 rates, not 14
 }
+
+// A phi_J given in the analysis config ([Z_J] alpha, phi_J) is used for Z_J, named as its source,
+// and its error enters Z_J's error.
+TEST(ZJ, KnownPhiJFromTheConfig) {
+  std::vector<StatePoint> pts;
+  for (double phi : {0.83, 0.84, 0.85})
+    for (double rate : {1e-4, 1e-5}) {
+      StatePoint s;
+      s.alpha = 0.01, s.phi = phi, s.rate = rate, s.N = 256, s.runs = 1;
+      s.obs["p"] = {rate, 0.01 * rate};
+      s.obs["Z_no_rattlers"] = {4.0 + 10 * (phi - 0.84), 0.01};
+      pts.push_back(s);
+    }
+  AnalysisConfig cfg;
+  cfg.scaling_alpha = {};
+  cfg.zj_alpha = {0.01};
+  cfg.zj_phi = {0.8454};
+  cfg.zj_phi_err = {0.0005};
+  const auto fits = analyze_points(pts, cfg);
+  ASSERT_EQ(fits["Z_J"].size(), 2u); // the smallest and the next-smallest rate
+  const auto& z = fits["Z_J"][0];
+  EXPECT_EQ(z["phi_J_source"], "config");
+  EXPECT_EQ(z["rate"], 1e-5);
+  EXPECT_EQ(z["rate_rank"], 0);
+  EXPECT_NEAR(z["Z_J"].get<double>(), 4.0 + 10 * 0.0054, 1e-12);
+  // interpolation error (0.6 and 0.4 of 0.01) and slope 10 times 0.0005, in quadrature
+  EXPECT_NEAR(z["Z_J_err"].get<double>(), std::sqrt(0.46 * 0.46 * 1e-4 + 0.54 * 0.54 * 1e-4 + 25e-6), 1e-9);
+  EXPECT_EQ(fits["Z_J"][1]["rate_rank"], 1);
+}

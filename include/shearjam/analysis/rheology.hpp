@@ -21,6 +21,9 @@ struct AnalysisConfig {
   std::vector<double> scaling_rate_max = {1e-4, 8e-5, 6e-5, 4e-5, 2e-5, 1e-5};
   int order = 4;                          // polynomial order of ln g(x), 0..8
   double collapse_rate_max = 4e-5;        // [scaling] collapse_rate_max: fit used for the collapse
+  // [Z_J] alpha, phi_J, phi_J_err: a known phi_J per alpha (e.g. the paper's) for Z_J, used
+  // instead of the fits' (phi_J_source "config") — for a small study that cannot fit phi_J
+  std::vector<double> zj_alpha, zj_phi, zj_phi_err;
   int bootstrap = 0;                      // --bootstrap N (0: none)
   unsigned long long seed = 1;            // bootstrap RNG seed
 };
