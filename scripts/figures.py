@@ -128,6 +128,23 @@ else:
 
 for a, rows in by(points, "alpha").items():
     rates = by(rows, "rate")
+    # Fig. 4b: theta_minus vs phi at each rate, with N1/sigma_xy = 2/tan(2 theta_minus)
+    fig, axs = plt.subplots(1, 2, figsize=(9, 3.6))
+    for r, rs in rates.items():
+        errplot(axs[0], rs, "phi", "theta_minus_deg", f"γ̇ = {r:g}")
+        rs2 = [dict(x, ratio=x["N1"] / x["sigma_xy"],
+                    ratio_err=abs(x["N1"] / x["sigma_xy"]) * math.hypot(x["N1_err"] / x["N1"], x["sigma_xy_err"] / x["sigma_xy"]))
+               for x in rs if x.get("sigma_xy", 0) and x.get("N1", 0) and not math.isnan(x.get("N1_err", math.nan))]
+        errplot(axs[1], rs2, "phi", "ratio", f"γ̇ = {r:g}")
+    axs[0].set_ylabel("minimal stress axis θ₋ (deg)")
+    axs[1].set_ylabel("N₁ / σ_xy")
+    for ax in axs:
+        ax.set_xlabel("packing fraction φ")
+        if a in phi_j:
+            ax.axvline(phi_j[a], ls="--", c="gray", lw=0.8)
+    axs[0].legend(fontsize=7)
+    fig.suptitle(f"α = {a:g}")
+    save(fig, f"04b_theta_minus_alpha{tag(a)}")
     # Fig. 5: eta_p and p vs phi by rate
     fig, axs = plt.subplots(1, 2, figsize=(9, 3.6))
     for r, rs in rates.items():

@@ -63,9 +63,9 @@ def main():
                 note = f"not available: {r.get('reason', 'fit failed')}"
             else:
                 ours, err = r.get(e["key"]), r.get(e["key"] + "_err")
-        paper = fmt(e["paper"], e.get("paper_err"))
+        paper = fmt(e["paper"], e.get("paper_err")) if e["paper"] is not None else "(qualitative)"
         diff = "—"
-        if ours is not None and not (isinstance(ours, float) and math.isnan(ours)):
+        if e["paper"] is not None and ours is not None and not (isinstance(ours, float) and math.isnan(ours)):
             total = math.hypot(err or 0.0, e.get("paper_err") or 0.0)
             diff = f"{(ours - e['paper']) / total:+.1f}" if total > 0 else "—"
         comment = "; ".join(x for x in (note, e.get("comment", "")) if x)

@@ -53,15 +53,19 @@ from = "previous"
   }
 }
 
+namespace {
+// The message a plan is refused with, or "accepted".
+std::string message(const std::string& plan) {
+  try {
+    parse_sweep_plan(plan, "plan");
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "accepted";
+}
+} // namespace
+
 TEST(SweepPlan, BadPlansNameKeyAndPoint) {
-  auto message = [](const std::string& plan) {
-    try {
-      parse_sweep_plan(plan, "plan");
-    } catch (const ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
-  };
   EXPECT_NE(message("[sweep]\n\"system.phi\" = [0.8, 1.5]\n").find("sweep point phi=1.5000: config: system.phi = 1.5 is out of range"), std::string::npos);
   EXPECT_NE(message("[sweep]\n\"system.phii\" = [0.8]\n").find("unknown key system.phii"), std::string::npos);
   EXPECT_NE(message("[sweep]\n\"system.phi\" = []\n").find("is empty"), std::string::npos);
@@ -104,17 +108,10 @@ from = "previous"
 }
 
 TEST(SweepPlan, BadFollowersAreRefusedNamingTheKey) {
-  auto message = [](const std::string& extra) {
-    try {
-      parse_sweep_plan("[sweep]\n\"shear.rate\" = [1e-3, 1e-4]\n" + extra, "plan");
-    } catch (const ConfigError& e) {
-      return std::string(e.what());
-    }
-    return std::string("accepted");
-  };
-  EXPECT_NE(message("[sweep.follow.\"shear.rate\"]\n\"shear.strain\" = [4.0]\n").find("has 1 values (allowed: exactly 2"), std::string::npos);
-  EXPECT_NE(message("[sweep.follow.\"system.phi\"]\n\"shear.strain\" = [4.0]\n").find("not an axis"), std::string::npos);
-  EXPECT_NE(message("[sweep.follow.\"shear.rate\"]\n\"shear.rate\" = [4.0, 2.0]\n").find("not be an axis"), std::string::npos);
-  EXPECT_NE(message("[sweep.follow.\"shear.rate\"]\n\"shear.strainn\" = [4.0, 2.0]\n").find("unknown key shear.strainn"), std::string::npos);
-  EXPECT_NE(message("[sweep.follow.\"shear.rate\"]\n\"shear.discard\" = [4.0, 20.0]\n").find("shear.discard"), std::string::npos);
+  auto refused = [](const std::string& extra) { return message("[sweep]\n\"shear.rate\" = [1e-3, 1e-4]\n" + extra); };
+  EXPECT_NE(refused("[sweep.follow.\"shear.rate\"]\n\"shear.strain\" = [4.0]\n").find("has 1 values (allowed: exactly 2"), std::string::npos);
+  EXPECT_NE(refused("[sweep.follow.\"system.phi\"]\n\"shear.strain\" = [4.0]\n").find("not an axis"), std::string::npos);
+  EXPECT_NE(refused("[sweep.follow.\"shear.rate\"]\n\"shear.rate\" = [4.0, 2.0]\n").find("not be an axis"), std::string::npos);
+  EXPECT_NE(refused("[sweep.follow.\"shear.rate\"]\n\"shear.strainn\" = [4.0, 2.0]\n").find("unknown key shear.strainn"), std::string::npos);
+  EXPECT_NE(refused("[sweep.follow.\"shear.rate\"]\n\"shear.discard\" = [4.0, 20.0]\n").find("shear.discard"), std::string::npos);
 }
