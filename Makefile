@@ -20,7 +20,7 @@ demo: build
 	./$(BUILD)/shearjam render "demo-study/phi=0.9000/rate=0.001/seed=1" --forces -o demo-study/analysis/configuration.png
 	@echo "demo: state points in demo-study/, tables, fits.json, report.md and fig_*.png in demo-study/analysis/"
 	@echo "demo: the committed study studies/alpha4 (real fits; summaries only, a few seconds):"
-	./$(BUILD)/shearjam analyze studies/alpha4/runs studies/alpha4/runs-n1024 --config studies/alpha4/analysis.toml \
+	./$(BUILD)/shearjam analyze studies/alpha4/runs 'studies/alpha4/runs-[ns]*' --config studies/alpha4/analysis.toml \
 	    --out demo-study/alpha4-analysis --no-figures
 
 # One state point with its summary table (~30-60 s).
