@@ -83,6 +83,7 @@ add_library(shearjam_analysis
   src/analysis/runs.cpp
   src/analysis/rheology.cpp
   src/analysis/fits.cpp
+  src/analysis/analysis_config.cpp
   src/analysis/report.cpp
   src/analysis/analyze.cpp
 )

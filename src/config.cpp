@@ -48,9 +48,12 @@ std::string node_repr(const toml::node& n) {
 
 double get_float(const toml::node& n, const std::string& key) {
   double v;
-  if (auto i = n.as_integer()) v = static_cast<double>(i->get());
-  else if (auto f = n.as_floating_point()) v = f->get();
-  else fail(key, node_repr(n), "has the wrong type (expected a number)");
+  if (auto i = n.as_integer())
+    v = static_cast<double>(i->get());
+  else if (auto f = n.as_floating_point())
+    v = f->get();
+  else
+    fail(key, node_repr(n), "has the wrong type (expected a number)");
   if (!std::isfinite(v)) fail(key, node_repr(n), "is not finite (expected a finite number)");
   return v;
 }
@@ -64,7 +67,8 @@ std::string get_string(const toml::node& n, const std::string& key) {
   if (auto s = n.as_string()) {
     for (unsigned char ch : s->get())
       if (ch < 0x20 || ch == 0x7f)
-        fail(key, nlohmann::json(s->get()).dump(), "holds a control character (NUL, line break, ...; not allowed in a path)");
+        fail(key, nlohmann::json(s->get()).dump(),
+             "holds a control character (NUL, line break, ...; not allowed in a path)");
     return s->get();
   }
   if (n.is_date() || n.is_time() || n.is_date_time())
@@ -74,20 +78,42 @@ std::string get_string(const toml::node& n, const std::string& key) {
 
 const std::vector<Key>& schema() {
   static const std::vector<Key> keys = {
-      {"system", "N", Kind::Int, [](Config& c, const toml::node& n) { c.system.N = get_int(n, "system.N"); }},
-      {"system", "alpha", Kind::Float, [](Config& c, const toml::node& n) { c.system.alpha = get_float(n, "system.alpha"); }},
-      {"system", "phi", Kind::Float, [](Config& c, const toml::node& n) { c.system.phi = get_float(n, "system.phi"); }},
-      {"system", "radius_ratio", Kind::Float, [](Config& c, const toml::node& n) { c.system.radius_ratio = get_float(n, "system.radius_ratio"); }},
-      {"system", "seed", Kind::Int, [](Config& c, const toml::node& n) { c.system.seed = get_int(n, "system.seed"); }},
-      {"shear", "rate", Kind::Float, [](Config& c, const toml::node& n) { c.shear.rate = get_float(n, "shear.rate"); }},
-      {"shear", "strain", Kind::Float, [](Config& c, const toml::node& n) { c.shear.strain = get_float(n, "shear.strain"); }},
-      {"shear", "discard", Kind::Float, [](Config& c, const toml::node& n) { c.shear.discard = get_float(n, "shear.discard"); }},
-      {"integrator", "dt", Kind::Float, [](Config& c, const toml::node& n) { c.integrator.dt = get_float(n, "integrator.dt"); }},
-      {"output", "dir", Kind::String, [](Config& c, const toml::node& n) { c.output.dir = get_string(n, "output.dir"); }},
-      {"output", "sample_every", Kind::Float, [](Config& c, const toml::node& n) { c.output.sample_every = get_float(n, "output.sample_every"); }},
-      {"output", "checkpoint_every", Kind::Float, [](Config& c, const toml::node& n) { c.output.checkpoint_every = get_float(n, "output.checkpoint_every"); }},
-      {"output", "trajectory_every", Kind::Float, [](Config& c, const toml::node& n) { c.output.trajectory_every = get_float(n, "output.trajectory_every"); }},
-      {"init", "from", Kind::String, [](Config& c, const toml::node& n) { c.init.from = get_string(n, "init.from"); }},
+      {"system", "N", Kind::Int,
+       [](Config& c, const toml::node& n) { c.system.N = get_int(n, "system.N"); }},
+      {"system", "alpha", Kind::Float,
+       [](Config& c, const toml::node& n) { c.system.alpha = get_float(n, "system.alpha"); }},
+      {"system", "phi", Kind::Float,
+       [](Config& c, const toml::node& n) { c.system.phi = get_float(n, "system.phi"); }},
+      {"system", "radius_ratio", Kind::Float,
+       [](Config& c, const toml::node& n) {
+         c.system.radius_ratio = get_float(n, "system.radius_ratio");
+       }},
+      {"system", "seed", Kind::Int,
+       [](Config& c, const toml::node& n) { c.system.seed = get_int(n, "system.seed"); }},
+      {"shear", "rate", Kind::Float,
+       [](Config& c, const toml::node& n) { c.shear.rate = get_float(n, "shear.rate"); }},
+      {"shear", "strain", Kind::Float,
+       [](Config& c, const toml::node& n) { c.shear.strain = get_float(n, "shear.strain"); }},
+      {"shear", "discard", Kind::Float,
+       [](Config& c, const toml::node& n) { c.shear.discard = get_float(n, "shear.discard"); }},
+      {"integrator", "dt", Kind::Float,
+       [](Config& c, const toml::node& n) { c.integrator.dt = get_float(n, "integrator.dt"); }},
+      {"output", "dir", Kind::String,
+       [](Config& c, const toml::node& n) { c.output.dir = get_string(n, "output.dir"); }},
+      {"output", "sample_every", Kind::Float,
+       [](Config& c, const toml::node& n) {
+         c.output.sample_every = get_float(n, "output.sample_every");
+       }},
+      {"output", "checkpoint_every", Kind::Float,
+       [](Config& c, const toml::node& n) {
+         c.output.checkpoint_every = get_float(n, "output.checkpoint_every");
+       }},
+      {"output", "trajectory_every", Kind::Float,
+       [](Config& c, const toml::node& n) {
+         c.output.trajectory_every = get_float(n, "output.trajectory_every");
+       }},
+      {"init", "from", Kind::String,
+       [](Config& c, const toml::node& n) { c.init.from = get_string(n, "init.from"); }},
   };
   return keys;
 }
@@ -110,7 +136,8 @@ void apply_override(toml::table& tbl, const std::string& ov) {
   const auto eq = ov.find('=');
   const auto dot = ov.find('.');
   if (eq == std::string::npos || dot == std::string::npos || dot > eq)
-    throw ConfigError(fmt::format("--set {}: expected section.key=value (keys: {})", ov, known_keys("")));
+    throw ConfigError(
+        fmt::format("--set {}: expected section.key=value (keys: {})", ov, known_keys("")));
   auto trim = [](std::string s) {
     const auto b = s.find_first_not_of(" \t"), e = s.find_last_not_of(" \t");
     return b == std::string::npos ? std::string() : s.substr(b, e - b + 1);
@@ -119,7 +146,8 @@ void apply_override(toml::table& tbl, const std::string& ov) {
   const std::string name = trim(ov.substr(dot + 1, eq - dot - 1));
   const std::string value = trim(ov.substr(eq + 1));
   if (ov.find_first_of("\n\r") != std::string::npos)
-    throw ConfigError(fmt::format("--set {}.{}: the value holds a line break (one key=value per --set)", section, name));
+    throw ConfigError(fmt::format(
+        "--set {}.{}: the value holds a line break (one key=value per --set)", section, name));
   const Key* k = find_key(section, name);
   if (!k)
     throw ConfigError(fmt::format("--set {}: unknown key {}.{} (allowed: {})", ov, section, name,
@@ -158,7 +186,8 @@ Config parse_config(const std::string& text, const std::string& source,
     const toml::table* st = sv.as_table();
     if (known_keys(section).empty())
       throw ConfigError(fmt::format("config: unknown section [{}] (allowed: system, shear, "
-                                    "integrator, output, init)", section));
+                                    "integrator, output, init)",
+                                    section));
     if (!st) throw ConfigError(fmt::format("config: {} must be a section [{}]", section, section));
     for (auto&& [kk, kv] : *st) {
       const std::string name(kk.str());
@@ -199,10 +228,14 @@ void check_step_count(const Config& c) {
   const auto* worst = &cand[0];
   for (const auto& k : cand)
     if (k.second > worst->second) worst = &k;
-  const double v = worst == &cand[0] ? c.shear.rate : worst == &cand[1] ? c.shear.strain : c.integrator.dt;
+  const double v = worst == &cand[0]   ? c.shear.rate
+                   : worst == &cand[1] ? c.shear.strain
+                                       : c.integrator.dt;
   fail(worst->first, fmt_double(v),
-       fmt::format("makes strain / (rate * dt) = {:.3g} steps (allowed: 1 to {:.0e} steps; strain = {}, rate "
-                   "= {}, dt = {})", steps, static_cast<double>(kMaxSteps), fmt_double(c.shear.strain),
+       fmt::format("makes strain / (rate * dt) = {:.3g} steps (allowed: 1 to {:.0e} steps; strain "
+                   "= {}, rate "
+                   "= {}, dt = {})",
+                   steps, static_cast<double>(kMaxSteps), fmt_double(c.shear.strain),
                    fmt_double(c.shear.rate), fmt_double(c.integrator.dt)));
 }
 
@@ -210,19 +243,24 @@ void check_step_count(const Config& c) {
 // machine has; refused before anything is written.
 void check_memory(const Config& c) {
   const double samples = c.shear.strain / c.output.sample_every + 1.0;
-  const double need = samples * kBytesPerSample + static_cast<double>(c.system.N) * kBytesPerParticle;
-  const double have = static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
+  const double need =
+      samples * kBytesPerSample + static_cast<double>(c.system.N) * kBytesPerParticle;
+  const double have =
+      static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
   if (!(have > 0) || need <= have) return;
-  const bool by_samples = samples * kBytesPerSample > static_cast<double>(c.system.N) * kBytesPerParticle;
+  const bool by_samples =
+      samples * kBytesPerSample > static_cast<double>(c.system.N) * kBytesPerParticle;
   if (by_samples)
     fail("output.sample_every", fmt_double(c.output.sample_every),
-         fmt::format("keeps {:.3g} samples of strain {} in memory, about {:.3g} GB, more than this machine has "
+         fmt::format("keeps {:.3g} samples of strain {} in memory, about {:.3g} GB, more than this "
+                     "machine has "
                      "({:.3g} GB; allowed: sample_every >= {:.3g} or a shorter shear.strain)",
-                     samples, fmt_double(c.shear.strain), samples * kBytesPerSample / 1e9, have / 1e9,
-                     c.shear.strain * kBytesPerSample / have));
+                     samples, fmt_double(c.shear.strain), samples * kBytesPerSample / 1e9,
+                     have / 1e9, c.shear.strain * kBytesPerSample / have));
   fail("system.N", std::to_string(c.system.N),
-       fmt::format("needs about {:.3g} GB, more than this machine has ({:.3g} GB; allowed: N <= {:.3g})", need / 1e9,
-                   have / 1e9, have / kBytesPerParticle));
+       fmt::format(
+           "needs about {:.3g} GB, more than this machine has ({:.3g} GB; allowed: N <= {:.3g})",
+           need / 1e9, have / 1e9, have / kBytesPerParticle));
 }
 
 } // namespace
@@ -237,11 +275,13 @@ void validate(const Config& c) {
     fail("system.N", std::to_string(s.N),
          "must be even for a bidisperse system (half small, half big); use radius_ratio = 1 for "
          "odd N");
-  if (!(s.alpha >= 0.0)) fail("system.alpha", num(s.alpha), "is out of range (allowed: alpha >= 0)");
+  if (!(s.alpha >= 0.0))
+    fail("system.alpha", num(s.alpha), "is out of range (allowed: alpha >= 0)");
   if (!(s.phi > 0.0 && s.phi < 1.0))
     fail("system.phi", num(s.phi), "is out of range (allowed: 0 < phi < 1)");
   if (!(s.alpha <= kMaxAlpha))
-    fail("system.alpha", num(s.alpha), fmt::format("is out of range (allowed: 0 <= alpha <= {})", kMaxAlpha));
+    fail("system.alpha", num(s.alpha),
+         fmt::format("is out of range (allowed: 0 <= alpha <= {})", kMaxAlpha));
   if (!(s.radius_ratio >= 1.0 && s.radius_ratio <= kMaxRadiusRatio))
     fail("system.radius_ratio", num(s.radius_ratio),
          fmt::format("is out of range (allowed: 1 <= radius_ratio <= {})", kMaxRadiusRatio));
@@ -252,13 +292,15 @@ void validate(const Config& c) {
     const double L = std::sqrt(area / s.phi);
     if (!(L <= kMaxBoxSide))
       fail("system.phi", num(s.phi),
-           fmt::format("gives a box side L = {:.3g} (allowed: L <= {:g}; phi >= {:.3g} for N = {})", L,
-                       kMaxBoxSide, area / (kMaxBoxSide * kMaxBoxSide), s.N));
+           fmt::format("gives a box side L = {:.3g} (allowed: L <= {:g}; phi >= {:.3g} for N = {})",
+                       L, kMaxBoxSide, area / (kMaxBoxSide * kMaxBoxSide), s.N));
   }
-  if (s.seed < 0) fail("system.seed", std::to_string(s.seed), "is out of range (allowed: seed >= 0)");
+  if (s.seed < 0)
+    fail("system.seed", std::to_string(s.seed), "is out of range (allowed: seed >= 0)");
   const auto& sh = c.shear;
   if (!(sh.rate > 0.0)) fail("shear.rate", num(sh.rate), "is out of range (allowed: rate > 0)");
-  if (!(sh.strain > 0.0)) fail("shear.strain", num(sh.strain), "is out of range (allowed: strain > 0)");
+  if (!(sh.strain > 0.0))
+    fail("shear.strain", num(sh.strain), "is out of range (allowed: strain > 0)");
   if (!(sh.discard >= 0.0 && sh.discard < sh.strain))
     fail("shear.discard", num(sh.discard),
          fmt::format("is out of range (allowed: 0 <= discard < strain = {})", num(sh.strain)));
@@ -316,21 +358,21 @@ std::string to_toml(const Config& c) {
 }
 
 nlohmann::json to_json(const Config& c) {
-  return {{"system",
-           {{"N", c.system.N},
-            {"alpha", c.system.alpha},
-            {"phi", c.system.phi},
-            {"radius_ratio", c.system.radius_ratio},
-            {"seed", c.system.seed}}},
-          {"shear",
-           {{"rate", c.shear.rate}, {"strain", c.shear.strain}, {"discard", c.shear.discard}}},
-          {"integrator", {{"dt", c.integrator.dt}}},
-          {"output",
-           {{"dir", c.output.dir},
-            {"sample_every", c.output.sample_every},
-            {"checkpoint_every", c.output.checkpoint_every},
-            {"trajectory_every", c.output.trajectory_every}}},
-          {"init", {{"from", c.init.from}}}};
+  return {
+      {"system",
+       {{"N", c.system.N},
+        {"alpha", c.system.alpha},
+        {"phi", c.system.phi},
+        {"radius_ratio", c.system.radius_ratio},
+        {"seed", c.system.seed}}},
+      {"shear", {{"rate", c.shear.rate}, {"strain", c.shear.strain}, {"discard", c.shear.discard}}},
+      {"integrator", {{"dt", c.integrator.dt}}},
+      {"output",
+       {{"dir", c.output.dir},
+        {"sample_every", c.output.sample_every},
+        {"checkpoint_every", c.output.checkpoint_every},
+        {"trajectory_every", c.output.trajectory_every}}},
+      {"init", {{"from", c.init.from}}}};
 }
 
 } // namespace shearjam

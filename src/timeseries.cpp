@@ -30,9 +30,9 @@ void write_1d(hid_t file, const std::string& name, const double* data, hsize_t n
   // resumed run's file is identical to an uninterrupted one's.
   H5Id dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   check(H5Pset_obj_track_times(dcpl.id, false));
-  H5Id ds(H5Dcreate2(file, name.c_str(), H5T_IEEE_F64LE, space.id, H5P_DEFAULT, dcpl.id,
-                     H5P_DEFAULT),
-          H5Dclose);
+  H5Id ds(
+      H5Dcreate2(file, name.c_str(), H5T_IEEE_F64LE, space.id, H5P_DEFAULT, dcpl.id, H5P_DEFAULT),
+      H5Dclose);
   if (n) check(H5Dwrite(ds.id, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data));
 }
 
@@ -68,13 +68,46 @@ struct QuietHdf5 {
 } // namespace
 
 const std::vector<std::string>& timeseries_names() {
-  static const std::vector<std::string> names = {
-      "strain",   "p_el_xx",  "p_el_xy",  "p_el_yx", "p_el_yy", "p_dis_xx",        "p_dis_xy",
-      "p_dis_yx", "p_dis_yy", "p_xx",     "p_xy",    "p_yx",    "p_yy",            "p",
-      "sigma",    "sigma_xy", "N1",       "theta_minus_deg",    "eta",             "eta_p",
-      "mu",       "J",        "energy",   "Z",       "Z_tip_tip", "Z_tip_side",    "Z_side_side",
-      "S2",       "theta2_deg", "rotation_rate", "Z_no_rattlers", "rattler_fraction",
-      "Z_side_once", "P_side", "C2", "C4", "C6", "theta_c2_deg", "theta_c4_deg", "theta_c6_deg"};
+  static const std::vector<std::string> names = {"strain",
+                                                 "p_el_xx",
+                                                 "p_el_xy",
+                                                 "p_el_yx",
+                                                 "p_el_yy",
+                                                 "p_dis_xx",
+                                                 "p_dis_xy",
+                                                 "p_dis_yx",
+                                                 "p_dis_yy",
+                                                 "p_xx",
+                                                 "p_xy",
+                                                 "p_yx",
+                                                 "p_yy",
+                                                 "p",
+                                                 "sigma",
+                                                 "sigma_xy",
+                                                 "N1",
+                                                 "theta_minus_deg",
+                                                 "eta",
+                                                 "eta_p",
+                                                 "mu",
+                                                 "J",
+                                                 "energy",
+                                                 "Z",
+                                                 "Z_tip_tip",
+                                                 "Z_tip_side",
+                                                 "Z_side_side",
+                                                 "S2",
+                                                 "theta2_deg",
+                                                 "rotation_rate",
+                                                 "Z_no_rattlers",
+                                                 "rattler_fraction",
+                                                 "Z_side_once",
+                                                 "P_side",
+                                                 "C2",
+                                                 "C4",
+                                                 "C6",
+                                                 "theta_c2_deg",
+                                                 "theta_c4_deg",
+                                                 "theta_c6_deg"};
   return names;
 }
 
@@ -82,16 +115,45 @@ std::vector<double> timeseries_row(const Sample& s, double rate) {
   double pt[4];
   for (int k = 0; k < 4; ++k) pt[k] = s.p_el[k] + s.p_dis[k];
   const StressDerived d = derive_stress(pt, rate);
-  return {s.strain,     s.p_el[0],   s.p_el[1],   s.p_el[2],    s.p_el[3],        s.p_dis[0],
-          s.p_dis[1],   s.p_dis[2],  s.p_dis[3],  pt[0],        pt[1],            pt[2],
-          pt[3],        d.p,         d.sigma,     d.sigma_xy,   d.N1,             d.theta_minus_deg,
-          d.eta,        d.eta_p,     d.mu,        d.J,          s.energy,         s.Z,
-          s.contacts[0], s.contacts[1], s.contacts[2], nematic_S2(s.nematic_c, s.nematic_s),
-          nematic_theta2_deg(s.nematic_c, s.nematic_s), s.rotation_rate,
-          s.z_nr / s.nonrattlers, 1.0 - s.nonrattlers, s.z_nr_once / s.nonrattlers,
-          s.ends_flat / s.ends, contact_order(s.cos_m[0], s.sin_m[0], s.ends),
-          contact_order(s.cos_m[1], s.sin_m[1], s.ends), contact_order(s.cos_m[2], s.sin_m[2], s.ends),
-          contact_direction_deg(s.cos_m[0], s.sin_m[0], 2), contact_direction_deg(s.cos_m[1], s.sin_m[1], 4),
+  return {s.strain,
+          s.p_el[0],
+          s.p_el[1],
+          s.p_el[2],
+          s.p_el[3],
+          s.p_dis[0],
+          s.p_dis[1],
+          s.p_dis[2],
+          s.p_dis[3],
+          pt[0],
+          pt[1],
+          pt[2],
+          pt[3],
+          d.p,
+          d.sigma,
+          d.sigma_xy,
+          d.N1,
+          d.theta_minus_deg,
+          d.eta,
+          d.eta_p,
+          d.mu,
+          d.J,
+          s.energy,
+          s.Z,
+          s.contacts[0],
+          s.contacts[1],
+          s.contacts[2],
+          nematic_S2(s.nematic_c, s.nematic_s),
+          nematic_theta2_deg(s.nematic_c, s.nematic_s),
+          s.rotation_rate,
+          s.z_nr / s.nonrattlers,
+          1.0 - s.nonrattlers,
+          s.z_nr_once / s.nonrattlers,
+          s.ends_flat / s.ends,
+          contact_order(s.cos_m[0], s.sin_m[0], s.ends),
+          contact_order(s.cos_m[1], s.sin_m[1], s.ends),
+          contact_order(s.cos_m[2], s.sin_m[2], s.ends),
+          contact_direction_deg(s.cos_m[0], s.sin_m[0], 2),
+          contact_direction_deg(s.cos_m[1], s.sin_m[1], 4),
           contact_direction_deg(s.cos_m[2], s.sin_m[2], 6)};
 }
 

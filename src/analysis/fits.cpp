@@ -11,16 +11,17 @@
 namespace shearjam {
 namespace {
 
-
 // Weighted linear least squares: coefficients b minimising sum w_i (y_i - sum_k A_ik b_k)^2.
-std::vector<double> linear_fit(const std::vector<std::vector<double>>& A, const std::vector<double>& y,
-                               const std::vector<double>& w) {
+std::vector<double> linear_fit(const std::vector<std::vector<double>>& A,
+                               const std::vector<double>& y, const std::vector<double>& w) {
   const std::size_t n = y.size(), m = A.empty() ? 0 : A.front().size();
   if (n < m || m == 0) return {};
-  std::unique_ptr<gsl_matrix, decltype(&gsl_matrix_free)> X(gsl_matrix_alloc(n, m), gsl_matrix_free);
+  std::unique_ptr<gsl_matrix, decltype(&gsl_matrix_free)> X(gsl_matrix_alloc(n, m),
+                                                            gsl_matrix_free);
   std::unique_ptr<gsl_vector, decltype(&gsl_vector_free)> Y(gsl_vector_alloc(n), gsl_vector_free),
       W(gsl_vector_alloc(n), gsl_vector_free), B(gsl_vector_alloc(m), gsl_vector_free);
-  std::unique_ptr<gsl_matrix, decltype(&gsl_matrix_free)> C(gsl_matrix_alloc(m, m), gsl_matrix_free);
+  std::unique_ptr<gsl_matrix, decltype(&gsl_matrix_free)> C(gsl_matrix_alloc(m, m),
+                                                            gsl_matrix_free);
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t k = 0; k < m; ++k) gsl_matrix_set(X.get(), i, k, A[i][k]);
     gsl_vector_set(Y.get(), i, y[i]);
@@ -29,7 +30,8 @@ std::vector<double> linear_fit(const std::vector<std::vector<double>>& A, const 
   std::unique_ptr<gsl_multifit_linear_workspace, decltype(&gsl_multifit_linear_free)> ws(
       gsl_multifit_linear_alloc(n, m), gsl_multifit_linear_free);
   double chi2 = 0;
-  if (gsl_multifit_wlinear(X.get(), W.get(), Y.get(), B.get(), C.get(), &chi2, ws.get()) != 0) return {};
+  if (gsl_multifit_wlinear(X.get(), W.get(), Y.get(), B.get(), C.get(), &chi2, ws.get()) != 0)
+    return {};
   std::vector<double> b(m);
   for (std::size_t k = 0; k < m; ++k) b[k] = gsl_vector_get(B.get(), k);
   return b;
@@ -53,9 +55,12 @@ FitResult fit_herschel_bulkley(const std::vector<double>& rate, const std::vecto
     const auto b = linear_fit(A, y, w);
     if (b.size() == 2) starts.push_back({b[0], b[1], n});
   }
-  return weighted_fit(rate.size(), y, err,
-                      [&](const std::vector<double>& q, std::size_t i) { return q[0] + q[1] * std::pow(rate[i], q[2]); },
-                      starts);
+  return weighted_fit(
+      rate.size(), y, err,
+      [&](const std::vector<double>& q, std::size_t i) {
+        return q[0] + q[1] * std::pow(rate[i], q[2]);
+      },
+      starts);
 }
 
 namespace {
@@ -79,12 +84,13 @@ FitResult fit_phi_j_power(const std::vector<double>& phi, const std::vector<doub
       const auto b = linear_fit(A, y0, w);
       if (b.size() == 1) starts.push_back({pj, b[0], yb});
     }
-  return weighted_fit(phi.size(), y0, err,
-                      [&](const std::vector<double>& q, std::size_t i) {
-                        const double d = phi[i] - q[0];
-                        return d > 0 ? q[1] * std::pow(d, q[2]) : std::nan("");
-                      },
-                      starts);
+  return weighted_fit(
+      phi.size(), y0, err,
+      [&](const std::vector<double>& q, std::size_t i) {
+        const double d = phi[i] - q[0];
+        return d > 0 ? q[1] * std::pow(d, q[2]) : std::nan("");
+      },
+      starts);
 }
 
 FitResult fit_phi_j_quadratic(const std::vector<double>& phi, const std::vector<double>& y0,
@@ -120,7 +126,8 @@ FitResult fit_scaling(const std::vector<double>& phi, const std::vector<double>&
   const std::size_t n = phi.size(), nc = static_cast<std::size_t>(order) + 1;
   FitResult fail;
   if (n < nc + 6) { // at least 3 degrees of freedom
-    fail.reason = fmt::format("too few points ({} for {} parameters; at least {} needed)", n, nc + 3, nc + 6);
+    fail.reason =
+        fmt::format("too few points ({} for {} parameters; at least {} needed)", n, nc + 3, nc + 6);
     return fail;
   }
   auto model = [&](const std::vector<double>& q, std::size_t i) {
@@ -131,7 +138,8 @@ FitResult fit_scaling(const std::vector<double>& phi, const std::vector<double>&
     for (std::size_t k = 0; k < nc; ++k, xk *= x) lg += q[3 + k] * xk;
     return std::pow(rate[i], q[2] / znu) * std::exp(lg);
   };
-  const double lo = *std::min_element(phi.begin(), phi.end()), hi = *std::max_element(phi.begin(), phi.end());
+  const double lo = *std::min_element(phi.begin(), phi.end()),
+               hi = *std::max_element(phi.begin(), phi.end());
   std::vector<FitResult> fits;
   for (int a = 0; a < 5; ++a) {
     const double pj = lo + (hi - lo) * (0.1 + 0.2 * a);
@@ -162,10 +170,12 @@ FitResult fit_scaling(const std::vector<double>& phi, const std::vector<double>&
     fail.reason = "no start converged to a determined fit";
     return fail;
   }
-  std::sort(fits.begin(), fits.end(), [](const FitResult& a, const FitResult& b) { return a.chi2 < b.chi2; });
+  std::sort(fits.begin(), fits.end(),
+            [](const FitResult& a, const FitResult& b) { return a.chi2 < b.chi2; });
   const FitResult& best = fits.front();
   if (!(best.p[1] > 0) || !(best.p[2] > 0)) {
-    fail.reason = fmt::format("unphysical best fit (beta = {:.3g}, y = {:.3g})", best.p[1], best.p[2]);
+    fail.reason =
+        fmt::format("unphysical best fit (beta = {:.3g}, y = {:.3g})", best.p[1], best.p[2]);
     return fail;
   }
   if (best.p[0] < lo - 0.05 || best.p[0] > hi + 0.05) {
@@ -173,14 +183,16 @@ FitResult fit_scaling(const std::vector<double>& phi, const std::vector<double>&
     return fail;
   }
   if (best.err[0] > hi - lo || best.err[1] > best.p[1] || best.err[2] > best.p[2]) {
-    fail.reason = fmt::format("parameters not determined by the data (phi_J = {:.4f} +- {:.2g}, beta = "
-                              "{:.3g} +- {:.2g}, y = {:.3g} +- {:.2g})",
-                              best.p[0], best.err[0], best.p[1], best.err[1], best.p[2], best.err[2]);
+    fail.reason =
+        fmt::format("parameters not determined by the data (phi_J = {:.4f} +- {:.2g}, beta = "
+                    "{:.3g} +- {:.2g}, y = {:.3g} +- {:.2g})",
+                    best.p[0], best.err[0], best.p[1], best.err[1], best.p[2], best.err[2]);
     return fail;
   }
   for (const auto& f : fits)
     if (f.chi2 <= best.chi2 + 1.0 && std::abs(f.p[0] - best.p[0]) > 3.0 * best.err[0]) {
-      fail.reason = fmt::format("ambiguous: fits of equal chi2 give phi_J = {:.5f} and {:.5f}", best.p[0], f.p[0]);
+      fail.reason = fmt::format("ambiguous: fits of equal chi2 give phi_J = {:.5f} and {:.5f}",
+                                best.p[0], f.p[0]);
       return fail;
     }
   return best;

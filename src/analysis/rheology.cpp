@@ -5,14 +5,14 @@
 #include <fmt/format.h>
 #include <map>
 #include <random>
-#include <toml++/toml.h>
 
-#include "shearjam/config.hpp"
 
 namespace shearjam {
 namespace {
 
-nlohmann::json num(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+nlohmann::json num(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json();
+}
 
 bool in_list(double a, const std::vector<double>& list) {
   for (double v : list)
@@ -21,8 +21,9 @@ bool in_list(double a, const std::vector<double>& list) {
 }
 
 // Standard deviations of the parameters over bootstrap resamples of the points.
-std::vector<double> bootstrap_sd(std::size_t n, int reps, unsigned long long seed,
-                                 const std::function<FitResult(const std::vector<std::size_t>&)>& refit) {
+std::vector<double>
+bootstrap_sd(std::size_t n, int reps, unsigned long long seed,
+             const std::function<FitResult(const std::vector<std::size_t>&)>& refit) {
   std::mt19937_64 rng(seed);
   std::uniform_int_distribution<std::size_t> pick(0, n - 1);
   std::vector<std::vector<double>> draws;
@@ -44,73 +45,14 @@ std::vector<double> bootstrap_sd(std::size_t n, int reps, unsigned long long see
   return sd;
 }
 
-template <class T> std::vector<T> pick(const std::vector<T>& v, const std::vector<std::size_t>& idx) {
+template <class T>
+std::vector<T> pick(const std::vector<T>& v, const std::vector<std::size_t>& idx) {
   std::vector<T> out;
   for (auto i : idx) out.push_back(v[i]);
   return out;
 }
 
 } // namespace
-
-AnalysisConfig parse_analysis_config(const std::string& text, const std::string& source) {
-  AnalysisConfig c;
-  toml::table t;
-  try {
-    t = toml::parse(text, source);
-  } catch (const toml::parse_error& e) {
-    throw ConfigError(fmt::format("analysis config: {}: TOML syntax error at line {}: {}", source,
-                                  e.source().begin.line, e.description()));
-  }
-  auto number = [&](const toml::node& n, const std::string& key) {
-    if (auto i = n.as_integer()) return static_cast<double>(i->get());
-    if (auto f = n.as_floating_point(); f && std::isfinite(f->get())) return f->get();
-    throw ConfigError(fmt::format("analysis config: {} must be a finite number", key));
-  };
-  auto numbers = [&](const toml::node& n, const std::string& key) {
-    std::vector<double> v;
-    if (const auto* a = n.as_array()) {
-      for (const auto& e : *a) v.push_back(number(e, key));
-    } else {
-      v.push_back(number(n, key));
-    }
-    return v;
-  };
-  for (auto&& [sk, sv] : t) {
-    const std::string sec(sk.str());
-    const toml::table* st = sv.as_table();
-    if (!st || (sec != "herschel_bulkley" && sec != "scaling" && sec != "phi_J" && sec != "Z_J"))
-      throw ConfigError(fmt::format("analysis config: unknown section [{}] (allowed: herschel_bulkley, phi_J, scaling, Z_J)", sec));
-    for (auto&& [kk, kv] : *st) {
-      const std::string key = sec + "." + std::string(kk.str());
-      if (key == "herschel_bulkley.rate_max") c.hb_rate_max = number(kv, key);
-      else if (key == "scaling.alpha") c.scaling_alpha = numbers(kv, key);
-      else if (key == "scaling.phi_min") c.phi_min = number(kv, key);
-      else if (key == "scaling.phi_max") c.phi_max = number(kv, key);
-      else if (key == "scaling.rate_max") c.scaling_rate_max = numbers(kv, key);
-      else if (key == "scaling.order") c.order = static_cast<int>(number(kv, key));
-      else if (key == "scaling.collapse_rate_max") c.collapse_rate_max = number(kv, key);
-      else if (key == "phi_J.min_significance") c.min_significance = number(kv, key);
-      else if (key == "Z_J.alpha") c.zj_alpha = numbers(kv, key);
-      else if (key == "Z_J.phi_J") c.zj_phi = numbers(kv, key);
-      else if (key == "Z_J.phi_J_err") c.zj_phi_err = numbers(kv, key);
-      else
-        throw ConfigError(fmt::format("analysis config: unknown key {} (allowed: herschel_bulkley.rate_max, "
-                                      "phi_J.min_significance, Z_J.alpha, Z_J.phi_J, Z_J.phi_J_err, scaling.alpha, phi_min, phi_max, rate_max, order, collapse_rate_max)", key));
-    }
-  }
-  if (!(c.hb_rate_max > 0)) throw ConfigError("analysis config: herschel_bulkley.rate_max must be > 0");
-  if (!(c.phi_min < c.phi_max)) throw ConfigError("analysis config: scaling.phi_min must be < scaling.phi_max");
-  if (c.zj_phi.size() != c.zj_alpha.size() || (!c.zj_phi_err.empty() && c.zj_phi_err.size() != c.zj_alpha.size()))
-    throw ConfigError("analysis config: Z_J.alpha, Z_J.phi_J (and Z_J.phi_J_err) must be lists of the same length");
-  for (double v : c.zj_phi)
-    if (!(v > 0 && v < 1)) throw ConfigError("analysis config: Z_J.phi_J values must lie in (0, 1)");
-  if (!(c.min_significance >= 0))
-    throw ConfigError("analysis config: phi_J.min_significance must be >= 0 (yield stresses below that many errors stay out)");
-  if (c.order < 0 || c.order > 8) throw ConfigError("analysis config: scaling.order must be in 0..8");
-  for (double r : c.scaling_rate_max)
-    if (!(r > 0)) throw ConfigError("analysis config: scaling.rate_max values must be > 0");
-  return c;
-}
 
 namespace {
 
@@ -124,7 +66,8 @@ struct Group {
 
 bool has(const StatePoint* p, const char* k) {
   const auto it = p->obs.find(k);
-  return it != p->obs.end() && std::isfinite(it->second.mean) && std::isfinite(it->second.err) && it->second.err > 0;
+  return it != p->obs.end() && std::isfinite(it->second.mean) && std::isfinite(it->second.err) &&
+         it->second.err > 0;
 }
 
 nlohmann::json tagged(const Group& g, nlohmann::json j) {
@@ -135,7 +78,8 @@ nlohmann::json tagged(const Group& g, nlohmann::json j) {
 
 // Herschel-Bulkley at every phi, then phi_J from the yield stresses that are significantly
 // positive; every phi left out of the phi_J fits is listed with the reason.
-void herschel_bulkley_and_phi_j(const Group& g, const char* quantity, const AnalysisConfig& cfg, nlohmann::json& out) {
+void herschel_bulkley_and_phi_j(const Group& g, const char* quantity, const AnalysisConfig& cfg,
+                                nlohmann::json& out) {
   std::map<double, std::vector<const StatePoint*>> by_phi;
   for (const auto* p : g.pts)
     if (has(p, quantity)) by_phi[p->phi].push_back(p);
@@ -151,23 +95,37 @@ void herschel_bulkley_and_phi_j(const Group& g, const char* quantity, const Anal
       }
     const FitResult f = fit_herschel_bulkley(r, y, e);
     if (!f.ok) {
-      excluded.push_back({{"phi", phi}, {"reason", fmt::format("Herschel-Bulkley fit failed ({} rates <= {:g}): {}",
-                                                                r.size(), cfg.hb_rate_max, f.reason)}});
+      excluded.push_back(
+          {{"phi", phi},
+           {"reason", fmt::format("Herschel-Bulkley fit failed ({} rates <= {:g}): {}", r.size(),
+                                  cfg.hb_rate_max, f.reason)}});
       continue;
     }
-    const nlohmann::json j = tagged(g, {{"phi", phi}, {"quantity", quantity}, {"y0", f.p[0]}, {"y0_err", f.err[0]},
-                                        {"c", f.p[1]}, {"c_err", f.err[1]}, {"n", f.p[2]}, {"n_err", f.err[2]},
-                                        {"chi2_dof", f.chi2_dof()}, {"points", r.size()}});
+    const nlohmann::json j = tagged(g, {{"phi", phi},
+                                        {"quantity", quantity},
+                                        {"y0", f.p[0]},
+                                        {"y0_err", f.err[0]},
+                                        {"c", f.p[1]},
+                                        {"c_err", f.err[1]},
+                                        {"n", f.p[2]},
+                                        {"n_err", f.err[2]},
+                                        {"chi2_dof", f.chi2_dof()},
+                                        {"points", r.size()}});
     if (f.p[0] < 0) {
       out["herschel_bulkley_rejected"].push_back(j);
-      excluded.push_back({{"phi", phi}, {"reason", fmt::format("yield stress {:.3g} ± {:.2g} < 0", f.p[0], f.err[0])}});
+      excluded.push_back(
+          {{"phi", phi},
+           {"reason", fmt::format("yield stress {:.3g} ± {:.2g} < 0", f.p[0], f.err[0])}});
       continue;
     }
     out["herschel_bulkley"].push_back(j);
     if (f.p[0] < cfg.min_significance * f.err[0]) {
       // consistent with zero: a flowing (Newtonian) point, e.g. p0 = 1.5e-7 +- 1.3e-6 with n ~ 1
-      excluded.push_back({{"phi", phi}, {"reason", fmt::format("yield stress {:.3g} ± {:.2g} is not significantly "
-                                                                "positive (< {:g} errors)", f.p[0], f.err[0], cfg.min_significance)}});
+      excluded.push_back(
+          {{"phi", phi},
+           {"reason", fmt::format("yield stress {:.3g} ± {:.2g} is not significantly "
+                                  "positive (< {:g} errors)",
+                                  f.p[0], f.err[0], cfg.min_significance)}});
       continue;
     }
     phis.push_back(phi);
@@ -175,10 +133,16 @@ void herschel_bulkley_and_phi_j(const Group& g, const char* quantity, const Anal
     y0e.push_back(f.err[0]);
   }
   auto entry = [&](const char* method, const FitResult& f, nlohmann::json extra) {
-    nlohmann::json j = tagged(g, {{"quantity", quantity}, {"method", method}, {"points", phis.size()},
-                                  {"used", phis}, {"excluded", excluded}});
+    nlohmann::json j = tagged(g, {{"quantity", quantity},
+                                  {"method", method},
+                                  {"points", phis.size()},
+                                  {"used", phis},
+                                  {"excluded", excluded}});
     if (f.ok) {
-      j.update({{"status", "ok"}, {"phi_J", f.p[0]}, {"phi_J_err", f.err[0]}, {"chi2_dof", f.chi2_dof()}});
+      j.update({{"status", "ok"},
+                {"phi_J", f.p[0]},
+                {"phi_J_err", f.err[0]},
+                {"chi2_dof", f.chi2_dof()}});
       j.update(extra);
     } else {
       j.update({{"status", "failed"}, {"reason", f.reason.empty() ? "no points" : f.reason}});
@@ -186,8 +150,10 @@ void herschel_bulkley_and_phi_j(const Group& g, const char* quantity, const Anal
     return j;
   };
   const FitResult pw = fit_phi_j_power(phis, y0s, y0e);
-  nlohmann::json jp = entry("power", pw, pw.ok ? nlohmann::json{{"c", pw.p[1]}, {"exponent", pw.p[2]}, {"exponent_err", pw.err[2]}}
-                                               : nlohmann::json::object());
+  nlohmann::json jp = entry(
+      "power", pw,
+      pw.ok ? nlohmann::json{{"c", pw.p[1]}, {"exponent", pw.p[2]}, {"exponent_err", pw.err[2]}}
+            : nlohmann::json::object());
   if (pw.ok && cfg.bootstrap > 0) {
     const auto sd = bootstrap_sd(phis.size(), cfg.bootstrap, cfg.seed, [&](const auto& idx) {
       return fit_phi_j_power(pick(phis, idx), pick(y0s, idx), pick(y0e, idx));
@@ -196,7 +162,9 @@ void herschel_bulkley_and_phi_j(const Group& g, const char* quantity, const Anal
   }
   out["phi_J"].push_back(jp);
   const FitResult qd = fit_phi_j_quadratic(phis, y0s, y0e);
-  out["phi_J"].push_back(entry("quadratic", qd, qd.ok ? nlohmann::json{{"c1", qd.p[1]}, {"c2", qd.p[2]}} : nlohmann::json::object()));
+  out["phi_J"].push_back(
+      entry("quadratic", qd,
+            qd.ok ? nlohmann::json{{"c1", qd.p[1]}, {"c2", qd.p[2]}} : nlohmann::json::object()));
 }
 
 nlohmann::json scaling_entry(const Group& g, double rmax, const FitResult& f, std::size_t n) {
@@ -206,10 +174,21 @@ nlohmann::json scaling_entry(const Group& g, double rmax, const FitResult& f, st
   const double dqb = -y / (zn * zn), dqy = b / (zn * zn), dz = -1.0 / (zn * zn);
   const double q_err = std::sqrt(dqb * dqb * vb + dqy * dqy * vy + 2 * dqb * dqy * cby);
   const double z_err = std::sqrt(dz * dz * (vb + vy + 2 * cby));
-  return tagged(g, {{"rate_max", rmax}, {"status", "ok"}, {"phi_J", f.p[0]}, {"phi_J_err", f.err[0]},
-                    {"beta", b}, {"beta_err", f.err[1]}, {"y", y}, {"y_err", f.err[2]}, {"q", y / zn},
-                    {"q_err", q_err}, {"one_over_znu", 1.0 / zn}, {"one_over_znu_err", z_err},
-                    {"chi2_dof", f.chi2_dof()}, {"points", n}, {"c", std::vector<double>(f.p.begin() + 3, f.p.end())}});
+  return tagged(g, {{"rate_max", rmax},
+                    {"status", "ok"},
+                    {"phi_J", f.p[0]},
+                    {"phi_J_err", f.err[0]},
+                    {"beta", b},
+                    {"beta_err", f.err[1]},
+                    {"y", y},
+                    {"y_err", f.err[2]},
+                    {"q", y / zn},
+                    {"q_err", q_err},
+                    {"one_over_znu", 1.0 / zn},
+                    {"one_over_znu_err", z_err},
+                    {"chi2_dof", f.chi2_dof()},
+                    {"points", n},
+                    {"c", std::vector<double>(f.p.begin() + 3, f.p.end())}});
 }
 
 // Eq. 31 for each rate_max, and the collapse from the fit nearest collapse_rate_max.
@@ -219,7 +198,8 @@ void scaling_and_collapse(const Group& g, const AnalysisConfig& cfg, nlohmann::j
   for (double rmax : cfg.scaling_rate_max) {
     std::vector<double> phi, rate, p, e;
     for (const auto* s : g.pts)
-      if (s->phi >= cfg.phi_min - 1e-12 && s->phi <= cfg.phi_max + 1e-12 && s->rate <= rmax * (1 + 1e-12) && has(s, "p")) {
+      if (s->phi >= cfg.phi_min - 1e-12 && s->phi <= cfg.phi_max + 1e-12 &&
+          s->rate <= rmax * (1 + 1e-12) && has(s, "p")) {
         phi.push_back(s->phi);
         rate.push_back(s->rate);
         p.push_back(s->obs.at("p").mean);
@@ -227,7 +207,10 @@ void scaling_and_collapse(const Group& g, const AnalysisConfig& cfg, nlohmann::j
       }
     const FitResult f = fit_scaling(phi, rate, p, e, cfg.order);
     if (!f.ok) {
-      out["scaling"].push_back(tagged(g, {{"rate_max", rmax}, {"status", "failed"}, {"reason", f.reason}, {"points", phi.size()}}));
+      out["scaling"].push_back(tagged(g, {{"rate_max", rmax},
+                                          {"status", "failed"},
+                                          {"reason", f.reason},
+                                          {"points", phi.size()}}));
       continue;
     }
     nlohmann::json j = scaling_entry(g, rmax, f, phi.size());
@@ -235,7 +218,9 @@ void scaling_and_collapse(const Group& g, const AnalysisConfig& cfg, nlohmann::j
       const auto sd = bootstrap_sd(phi.size(), cfg.bootstrap, cfg.seed, [&](const auto& idx) {
         return fit_scaling(pick(phi, idx), pick(rate, idx), pick(p, idx), pick(e, idx), cfg.order);
       });
-      if (!sd.empty()) j["phi_J_err_bootstrap"] = sd[0], j["beta_err_bootstrap"] = sd[1], j["y_err_bootstrap"] = sd[2];
+      if (!sd.empty())
+        j["phi_J_err_bootstrap"] = sd[0], j["beta_err_bootstrap"] = sd[1],
+        j["y_err_bootstrap"] = sd[2];
     }
     out["scaling"].push_back(j);
     const double d = std::abs(std::log(rmax / cfg.collapse_rate_max));
@@ -243,11 +228,16 @@ void scaling_and_collapse(const Group& g, const AnalysisConfig& cfg, nlohmann::j
   }
   if (chosen.is_null()) return;
   const double pj = chosen["phi_J"], q = chosen["q"], iz = chosen["one_over_znu"];
-  nlohmann::json c = tagged(g, {{"rate_max", chosen["rate_max"]}, {"phi_J", pj}, {"q", q}, {"one_over_znu", iz},
+  nlohmann::json c = tagged(g, {{"rate_max", chosen["rate_max"]},
+                                {"phi_J", pj},
+                                {"q", q},
+                                {"one_over_znu", iz},
                                 {"points", nlohmann::json::array()}});
   for (const auto* s : g.pts)
     if (has(s, "p"))
-      c["points"].push_back({{"phi", s->phi}, {"rate", s->rate}, {"x", (s->phi - pj) / std::pow(s->rate, iz)},
+      c["points"].push_back({{"phi", s->phi},
+                             {"rate", s->rate},
+                             {"x", (s->phi - pj) / std::pow(s->rate, iz)},
                              {"p_scaled", s->obs.at("p").mean / std::pow(s->rate, q)},
                              {"p_scaled_err", s->obs.at("p").err / std::pow(s->rate, q)}});
   out["collapse"].push_back(c);
@@ -255,12 +245,14 @@ void scaling_and_collapse(const Group& g, const AnalysisConfig& cfg, nlohmann::j
 
 // phi_J of a group for Z_J: the power-law fit of p0, else the quadratic, else the scaling fit
 // used for the collapse.
-bool phi_j_of(const Group& g, const nlohmann::json& out, double& pj, double& pj_err, std::string& source) {
+bool phi_j_of(const Group& g, const nlohmann::json& out, double& pj, double& pj_err,
+              std::string& source) {
   auto same = [&](const nlohmann::json& e) { return e["alpha"] == g.alpha && e["N"] == g.N; };
   for (const char* method : {"power", "quadratic"})
     for (const auto& e : out["phi_J"])
       if (same(e) && e["quantity"] == "p" && e["method"] == method && e["status"] == "ok") {
-        pj = e["phi_J"], pj_err = e["phi_J_err"], source = std::string("herschel_bulkley_") + method;
+        pj = e["phi_J"], pj_err = e["phi_J_err"],
+        source = std::string("herschel_bulkley_") + method;
         return true;
       }
   for (const auto& c : out["collapse"])
@@ -275,7 +267,8 @@ bool phi_j_of(const Group& g, const nlohmann::json& out, double& pj, double& pj_
 
 // Z without rattlers and the contact-type fractions at one rate, linearly interpolated to phi_J;
 // the errors include phi_J's. rank 0 is the smallest rate, 1 the next (the paper's open symbols).
-void z_j_at(const Group& g, double rate, int rank, double pj, double pj_err, const std::string& source, nlohmann::json& out) {
+void z_j_at(const Group& g, double rate, int rank, double pj, double pj_err,
+            const std::string& source, nlohmann::json& out) {
   std::vector<const StatePoint*> at;
   for (const auto* s : g.pts)
     if (s->rate == rate && has(s, "Z_no_rattlers")) at.push_back(s);
@@ -284,14 +277,20 @@ void z_j_at(const Group& g, double rate, int rank, double pj, double pj_err, con
     const StatePoint *a = at[k], *b = at[k + 1];
     if (!(a->phi <= pj && pj <= b->phi)) continue;
     const double t = (pj - a->phi) / (b->phi - a->phi);
-    nlohmann::json j = tagged(g, {{"rate", rate}, {"rate_rank", rank}, {"phi_J", pj}, {"phi_J_err", pj_err},
-                                  {"phi_J_source", source}, {"phi_between", {a->phi, b->phi}}});
-    for (const char* key : {"Z_no_rattlers", "frac_side_side", "frac_tip_side", "frac_tip_tip", "Z_side_once", "rattler_fraction"}) {
+    nlohmann::json j = tagged(g, {{"rate", rate},
+                                  {"rate_rank", rank},
+                                  {"phi_J", pj},
+                                  {"phi_J_err", pj_err},
+                                  {"phi_J_source", source},
+                                  {"phi_between", {a->phi, b->phi}}});
+    for (const char* key : {"Z_no_rattlers", "frac_side_side", "frac_tip_side", "frac_tip_tip",
+                            "Z_side_once", "rattler_fraction"}) {
       if (!a->obs.count(key) || !b->obs.count(key)) continue;
       const Measured &ma = a->obs.at(key), &mb = b->obs.at(key);
       const double v = (1 - t) * ma.mean + t * mb.mean;
       const double slope = (mb.mean - ma.mean) / (b->phi - a->phi);
-      const double e = std::sqrt((1 - t) * (1 - t) * ma.err * ma.err + t * t * mb.err * mb.err + slope * slope * pj_err * pj_err);
+      const double e = std::sqrt((1 - t) * (1 - t) * ma.err * ma.err + t * t * mb.err * mb.err +
+                                 slope * slope * pj_err * pj_err);
       const std::string name = std::string(key) == "Z_no_rattlers" ? "Z_J" : key;
       j[name] = num(v);
       j[name + "_err"] = num(e);
@@ -307,13 +306,15 @@ void z_j(const Group& g, const AnalysisConfig& cfg, nlohmann::json& out) {
   bool known = false;
   for (std::size_t k = 0; k < cfg.zj_alpha.size(); ++k)
     if (in_list(g.alpha, {cfg.zj_alpha[k]})) {
-      pj = cfg.zj_phi[k], pj_err = cfg.zj_phi_err.empty() ? 0.0 : cfg.zj_phi_err[k], source = "config";
+      pj = cfg.zj_phi[k], pj_err = cfg.zj_phi_err.empty() ? 0.0 : cfg.zj_phi_err[k],
+      source = "config";
       known = true;
     }
   if (!known && !phi_j_of(g, out, pj, pj_err, source)) return;
   std::vector<double> rates;
   for (const auto* s : g.pts)
-    if (has(s, "Z_no_rattlers") && std::find(rates.begin(), rates.end(), s->rate) == rates.end()) rates.push_back(s->rate);
+    if (has(s, "Z_no_rattlers") && std::find(rates.begin(), rates.end(), s->rate) == rates.end())
+      rates.push_back(s->rate);
   std::sort(rates.begin(), rates.end());
   for (int rank = 0; rank < 2 && rank < static_cast<int>(rates.size()); ++rank)
     z_j_at(g, rates[rank], rank, pj, pj_err, source, out);
