@@ -71,7 +71,9 @@ void hb_section(std::ostringstream& o, const nlohmann::json& fits) {
     for (const auto& e : fits[key])
       o << fmt::format("| {} | {} | {} | {}{} | {} | {} | {} | {} | {} |\n", g(e, "alpha"),
                        e.value("N", 0LL), g(e, "phi"), e["quantity"].get<std::string>(),
-                       std::string(key) == "herschel_bulkley" ? "" : " (rejected: y₀ < 0)",
+                       std::string(key) == "herschel_bulkley"
+                           ? std::string()
+                           : " (rejected: " + e.value("reason", std::string("y₀ < 0")) + ")",
                        pm(e, "y0"), pm(e, "n"), pm(e, "c"), g(e, "chi2_dof"), e.value("points", 0));
   o << "\n";
 }

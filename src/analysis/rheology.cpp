@@ -111,11 +111,20 @@ void herschel_bulkley_and_phi_j(const Group& g, const char* quantity, const Anal
                                         {"n_err", f.err[2]},
                                         {"chi2_dof", f.chi2_dof()},
                                         {"points", r.size()}});
-    if (f.p[0] < 0) {
-      out["herschel_bulkley_rejected"].push_back(j);
+    // Over too narrow a range of rates y0, c and n are degenerate (n -> 0 trades c against
+    // y0: seen on real data as y0 = -12.8 +- 5e3 from one decade of rate): not determined.
+    const double ymax = *std::max_element(y.begin(), y.end());
+    const bool undetermined = !(f.err[2] < f.p[2]) || !(f.err[0] < ymax);
+    if (f.p[0] < 0 || undetermined) {
+      nlohmann::json rj = j;
+      rj["reason"] = undetermined ? "parameters not determined (error of n above n, or of y0 above the data)" : "y0 < 0";
+      out["herschel_bulkley_rejected"].push_back(rj);
       excluded.push_back(
           {{"phi", phi},
-           {"reason", fmt::format("yield stress {:.3g} ± {:.2g} < 0", f.p[0], f.err[0])}});
+           {"reason", undetermined
+                          ? fmt::format("Herschel-Bulkley parameters not determined by {} rates (n = {:.3g} ± {:.2g}, "
+                                        "y0 = {:.3g} ± {:.2g})", r.size(), f.p[2], f.err[2], f.p[0], f.err[0])
+                          : fmt::format("yield stress {:.3g} ± {:.2g} < 0", f.p[0], f.err[0])}});
       continue;
     }
     out["herschel_bulkley"].push_back(j);

@@ -284,3 +284,26 @@ TEST(ZJ, KnownPhiJFromTheConfig) {
   EXPECT_NEAR(z["Z_J_err"].get<double>(), std::sqrt(0.46 * 0.46 * 1e-4 + 0.54 * 0.54 * 1e-4 + 25e-6), 1e-9);
   EXPECT_EQ(fits["Z_J"][1]["rate_rank"], 1);
 }
+
+// A rate-independent p over one decade leaves c and n of p = p0 + c rate^n undetermined (any
+// n fits with c ~ 0): the fit is rejected with that reason and stays out of phi_J.
+TEST(HerschelBulkley, UndeterminedFitsAreRejected) {
+  std::mt19937_64 rng(3);
+  std::normal_distribution<double> gauss(0.0, 1.0);
+  std::vector<StatePoint> pts;
+  for (double rate : {1e-3, 4e-4, 2e-4, 1e-4}) {
+    StatePoint s;
+    s.alpha = 4.0, s.phi = 0.93, s.rate = rate, s.N = 256, s.runs = 1;
+    s.obs["p"] = {0.009 * (1 + 0.01 * gauss(rng)), 0.009 * 0.01};
+    pts.push_back(s);
+  }
+  AnalysisConfig cfg;
+  cfg.hb_rate_max = 1e-3;
+  cfg.scaling_alpha = {};
+  const auto fits = analyze_points(pts, cfg);
+  bool rejected = false;
+  for (const auto& e : fits["herschel_bulkley_rejected"])
+    if (e["quantity"] == "p") rejected = e["reason"].get<std::string>().find("not determined") != std::string::npos;
+  EXPECT_TRUE(rejected) << fits.dump();
+  EXPECT_TRUE(fits["herschel_bulkley"].empty() || fits["herschel_bulkley"][0]["quantity"] != "p") << fits.dump();
+}
