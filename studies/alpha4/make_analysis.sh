@@ -11,5 +11,6 @@ for d in runs-n1024 runs-seeds; do [ -d "$d" ] && dirs+=("$d"); done
 "$sj" analyze "${dirs[@]}" --config analysis.toml --out analysis
 $py ../../scripts/paper_table.py analysis paper.json > analysis/paper-table.md
 $py ../../scripts/seed_check.py analysis > analysis/seeds.md
+$py ../../scripts/finite_size_table.py analysis > analysis/finite-size.md
 if [ -d runs-dt ]; then $py ../../scripts/dt_table.py runs-dt > analysis/dt.md; fi
 $py ../../scripts/study_cost.py runs runs-* | tee analysis/cost.txt
