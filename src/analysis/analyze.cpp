@@ -4,7 +4,10 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 #include <sys/wait.h>
 
@@ -43,6 +46,15 @@ AnalyzeReport analyze(const AnalyzeOptions& opt) {
                                   "nothing written", why));
   }
   const auto points = combine_runs(col.runs);
+  // The analysis treats the time step as converged: runs at several dt of one (alpha, N) are
+  // combined as if equal, which a time-step study must not be.
+  std::map<std::pair<double, long long>, std::set<double>> dts;
+  for (const auto& r : col.runs) dts[{r.alpha, r.N}].insert(r.dt);
+  for (const auto& [k, v] : dts)
+    if (v.size() > 1)
+      rep.warnings.push_back(fmt::format("alpha = {}, N = {}: runs at {} time steps (integrator.dt = {}) are combined "
+                                         "as one; analyse a time-step study separately",
+                                         k.first, k.second, v.size(), fmt::join(v, ", ")));
   rep.runs = col.runs.size();
   rep.points = points.size();
   const fs::path out(opt.out);

@@ -42,6 +42,7 @@ std::string read_summary(const fs::path& dir, RunRecord& r) {
     r.N = sys.at("N").get<long long>();
     r.seed = sys.value("seed", 0LL);
     r.rate = j.at("config").at("shear").at("rate").get<double>();
+    if (j["config"].contains("integrator")) r.dt = j["config"]["integrator"].value("dt", 0.02);
     if (!(std::isfinite(r.rate) && r.rate > 0))
       return fmt::format("summary.json has config.shear.rate = {} (allowed: > 0)", r.rate);
     if (!(std::isfinite(r.alpha) && r.alpha >= 0))

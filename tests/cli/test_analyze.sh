@@ -82,6 +82,14 @@ PY
 printf '[scaling]\norder = 12\n' > bad.toml
 set +e; "$SHEARJAM" analyze runs --out out2 --config bad.toml 2> err.txt; rc=$?; set -e
 [ $rc -eq 2 ] && grep -q 'scaling.order must be in 0..8' err.txt || fail "bad config: $rc $(cat err.txt)"
+# runs at two time steps of one (alpha, N) are combined, with a warning
+mkdir -p dtmix/a dtmix/b
+first=$(find runs -name summary.json | sort | head -1)
+cp "$first" dtmix/a/summary.json
+$py -c "import json, sys; s = json.load(open(sys.argv[1])); s['config'].setdefault('integrator', {})['dt'] = 0.04; json.dump(s, open('dtmix/b/summary.json', 'w'))" "$first"
+"$SHEARJAM" analyze dtmix --out dtout --no-figures > /dev/null 2> err.txt || fail "analyze dtmix: $(cat err.txt)"
+grep -q "runs at 2 time steps (integrator.dt = 0.02, 0.04) are combined" err.txt || fail "no time-step warning: $(cat err.txt)"
+
 # zero runs and a typo are errors that write nothing; an earlier analysis stays as it was
 mkdir -p empty
 set +e; "$SHEARJAM" analyze empty --out out3 2> err.txt; rc=$?; set -e

@@ -18,6 +18,7 @@ struct Measured {
 struct RunRecord {
   std::string path; // run directory
   double alpha = 0, phi = 0, rate = 0;
+  double dt = 0.02; // integrator.dt: runs at different dt are combined as one state point
   long long N = 0, seed = 0;
   double strain_averaged = 0; // strain of the samples in the averages (samples x sample_every)
   std::map<std::string, Measured> obs;
