@@ -119,12 +119,17 @@ int main(int argc, char** argv) {
       for (const auto& w : rep.warnings) say("shearjam analyze: warning: {}\n", w);
       fmt::print("analyze: {} runs, {} state points -> {}/runs.csv, points.csv, fits.json, report.md\n", rep.runs,
                  rep.points, ao.out);
-      for (const auto& e : rep.fits["phi_J"]) // the headline numbers; everything else is in report.md
+      for (const auto& e : rep.fits["phi_J"]) { // the headline numbers; everything else is in report.md
+        const auto head = fmt::format("analyze: phi_J(alpha = {}, N = {}) from {}0, {:9}: ", e["alpha"].get<double>(),
+                                      e["N"].get<long long>(), e["quantity"].get<std::string>(),
+                                      e["method"].get<std::string>());
         if (e["status"] == "ok")
-          fmt::print("analyze: phi_J(alpha = {}, N = {}) from {}0, {:9}: {:.4f} +- {:.4f}  (chi2/dof {:.2f}, {} packings)\n",
-                     e["alpha"].get<double>(), e["N"].get<long long>(), e["quantity"].get<std::string>(),
-                     e["method"].get<std::string>(), e["phi_J"].get<double>(), e["phi_J_err"].get<double>(),
-                     e["chi2_dof"].get<double>(), e["used"].size());
+          fmt::print("{}{:.4f} +- {:.4f}  (chi2/dof {:.2f}, {} packings)\n", head, e["phi_J"].get<double>(),
+                     e["phi_J_err"].get<double>(), e["chi2_dof"].get<double>(), e["used"].size());
+        else
+          fmt::print("{}not determined ({}; {} packings with a significant yield stress)\n", head,
+                     e.value("reason", std::string()), e["used"].size());
+      }
       if (!rep.figures.empty())
         fmt::print("analyze: {} figures in {}: {}\n", rep.figures.size(), ao.out, fmt::join(rep.figures, " "));
       return 0;
