@@ -160,6 +160,15 @@ std::vector<StatePoint> combine_runs(const std::vector<RunRecord>& runs) {
         for (const auto& m : ms) s2 += std::isfinite(m.err) ? m.err * m.err : 0.0;
         c.err = std::sqrt(s2) / static_cast<double>(ms.size());
       }
+      // With three or more runs (seeds) their scatter is a measured error too: the combined
+      // error is never below sd / sqrt(n). At alpha = 4, N = 256 the seeds scatter 2-3 times
+      // more than each run's blocking error says (long-lived states; studies/alpha4).
+      if (ms.size() >= 3) {
+        double sd2 = 0;
+        for (const auto& m : ms) sd2 += (m.mean - c.mean) * (m.mean - c.mean);
+        const double n = static_cast<double>(ms.size());
+        c.err = std::max(c.err, std::sqrt(sd2 / (n - 1) / n));
+      }
       p.obs[k] = c;
     }
     out.push_back(std::move(p));

@@ -307,3 +307,20 @@ TEST(HerschelBulkley, UndeterminedFitsAreRejected) {
   EXPECT_TRUE(rejected) << fits.dump();
   EXPECT_TRUE(fits["herschel_bulkley"].empty() || fits["herschel_bulkley"][0]["quantity"] != "p") << fits.dump();
 }
+
+// Three seeds whose means scatter more than their errors say: the combined error is the
+// scatter's sd / sqrt(3), not the (too small) inverse-variance error.
+TEST(Collect, SeedScatterBoundsTheCombinedError) {
+  std::vector<RunRecord> rs(3);
+  const double means[3] = {1.0, 1.3, 0.7};
+  for (int k = 0; k < 3; ++k) {
+    rs[k].alpha = 4.0, rs[k].phi = 0.9, rs[k].rate = 1e-4, rs[k].N = 256, rs[k].seed = k + 1;
+    rs[k].obs["p"] = {means[k], 0.01};
+  }
+  const auto pts = combine_runs(rs);
+  ASSERT_EQ(pts.size(), 1u);
+  EXPECT_NEAR(pts[0].obs.at("p").mean, 1.0, 1e-12);
+  EXPECT_NEAR(pts[0].obs.at("p").err, 0.3 / std::sqrt(3.0), 1e-12); // sd 0.3, n = 3
+  rs[1].obs["p"].mean = 1.0 + 1e-4, rs[2].obs["p"].mean = 1.0 - 1e-4; // consistent seeds
+  EXPECT_NEAR(combine_runs(rs)[0].obs.at("p").err, 0.01 / std::sqrt(3.0), 1e-12);
+}
