@@ -130,6 +130,15 @@ FitResult fit_scaling(const std::vector<double>& phi, const std::vector<double>&
         fmt::format("too few points ({} for {} parameters; at least {} needed)", n, nc + 3, nc + 6);
     return fail;
   }
+  // A collapse of two rates tests nothing (seen on alpha4 data: rates 2e-4 and 1e-4 gave
+  // phi_J = 0.879, beta = 0.8 at chi2/dof 9): at least three rates.
+  std::vector<double> rates(rate);
+  std::sort(rates.begin(), rates.end());
+  rates.erase(std::unique(rates.begin(), rates.end()), rates.end());
+  if (rates.size() < 3) {
+    fail.reason = fmt::format("the points span {} rate(s); a scaling collapse needs at least 3", rates.size());
+    return fail;
+  }
   auto model = [&](const std::vector<double>& q, std::size_t i) {
     const double znu = q[1] + q[2];
     if (!(znu > 0)) return std::nan("");

@@ -86,6 +86,13 @@ TEST(ScalingFit, ErrorsAreHonest) {
 TEST(ScalingFit, ReportsFailureRatherThanANumber) {
   std::mt19937_64 rng(5);
   Data d = scaling_data(rng);
+  Data two;
+  for (std::size_t i = 0; i < d.phi.size(); ++i)
+    if (d.rate[i] == 1e-4 || d.rate[i] == 2e-5)
+      two.phi.push_back(d.phi[i]), two.rate.push_back(d.rate[i]), two.p.push_back(d.p[i]), two.err.push_back(d.err[i]);
+  const FitResult f2 = fit_scaling(two.phi, two.rate, two.p, two.err, 2); // 18 points, 2 rates
+  EXPECT_FALSE(f2.ok);
+  EXPECT_NE(f2.reason.find("at least 3"), std::string::npos) << f2.reason;
   d.phi.resize(6), d.rate.resize(6), d.p.resize(6), d.err.resize(6); // too few points
   EXPECT_FALSE(fit_scaling(d.phi, d.rate, d.p, d.err, 4).ok);
 }
