@@ -134,7 +134,7 @@ GsdFrame read_gsd_frame(const std::string& path, std::int64_t index) {
   f.y = r.read<double>(fr, "log/particles/shearjam/y", F64, n, 1, false);
   f.theta = r.read<double>(fr, "log/particles/shearjam/theta", F64, n, 1, false);
   if (!f.x.empty() && !f.y.empty() && !f.theta.empty()) {
-    // shearjam's own file: the exact state carries a CRC (files before 0.3 have none)
+    // shearjam's own file: the exact state carries a CRC (files before 0.2.1 have none)
     const auto crc = r.read<std::uint32_t>(fr, "log/shearjam/crc32", U32, 1, 1, false);
     if (!crc.empty() && crc[0] != log_crc(f.x, f.y, f.theta, f.L, f.gamma, f.strain))
       r.bad(fmt::format("frame {}: the exact state (log/ chunks) fails its CRC-32: the file is damaged", fr));

@@ -68,46 +68,15 @@ struct QuietHdf5 {
 } // namespace
 
 const std::vector<std::string>& timeseries_names() {
-  static const std::vector<std::string> names = {"strain",
-                                                 "p_el_xx",
-                                                 "p_el_xy",
-                                                 "p_el_yx",
-                                                 "p_el_yy",
-                                                 "p_dis_xx",
-                                                 "p_dis_xy",
-                                                 "p_dis_yx",
-                                                 "p_dis_yy",
-                                                 "p_xx",
-                                                 "p_xy",
-                                                 "p_yx",
-                                                 "p_yy",
-                                                 "p",
-                                                 "sigma",
-                                                 "sigma_xy",
-                                                 "N1",
-                                                 "theta_minus_deg",
-                                                 "eta",
-                                                 "eta_p",
-                                                 "mu",
-                                                 "J",
-                                                 "energy",
-                                                 "Z",
-                                                 "Z_tip_tip",
-                                                 "Z_tip_side",
-                                                 "Z_side_side",
-                                                 "S2",
-                                                 "theta2_deg",
-                                                 "rotation_rate",
-                                                 "Z_no_rattlers",
-                                                 "rattler_fraction",
-                                                 "Z_side_once",
-                                                 "P_side",
-                                                 "C2",
-                                                 "C4",
-                                                 "C6",
-                                                 "theta_c2_deg",
-                                                 "theta_c4_deg",
-                                                 "theta_c6_deg"};
+  // clang-format off
+  static const std::vector<std::string> names = {
+      "strain",   "p_el_xx",  "p_el_xy",  "p_el_yx", "p_el_yy", "p_dis_xx",        "p_dis_xy",
+      "p_dis_yx", "p_dis_yy", "p_xx",     "p_xy",    "p_yx",    "p_yy",            "p",
+      "sigma",    "sigma_xy", "N1",       "theta_minus_deg",    "eta",             "eta_p",
+      "mu",       "J",        "energy",   "Z",       "Z_tip_tip", "Z_tip_side",    "Z_side_side",
+      "S2",       "theta2_deg", "rotation_rate", "Z_no_rattlers", "rattler_fraction",
+      "Z_side_once", "P_side", "C2", "C4", "C6", "theta_c2_deg", "theta_c4_deg", "theta_c6_deg"};
+  // clang-format on
   return names;
 }
 
