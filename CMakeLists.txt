@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(shearjam VERSION 0.2.1 LANGUAGES C CXX)
+project(shearjam VERSION 0.2.2 LANGUAGES C CXX)
 
 option(SHEARJAM_BUILD_TESTS "Build the unit and validation tests" ON)
 option(SHEARJAM_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
@@ -48,6 +48,9 @@ add_library(shearjam_core
   src/forces.cpp
   src/trig.cpp
   src/integrator.cpp
+  src/fire.cpp
+  src/compression.cpp
+  src/jam.cpp
   src/init.cpp
   src/observables.cpp
   src/statistics.cpp

@@ -19,6 +19,7 @@
 #include "shearjam/gsd.hpp"
 #include "shearjam/init.hpp"
 #include "shearjam/integrator.hpp"
+#include "shearjam/jam.hpp"
 #include "shearjam/run.hpp"
 #include "shearjam/version.hpp"
 
@@ -82,6 +83,16 @@ int main(int argc, char** argv) {
                 "continue the run in the output directory from its checkpoint (starts it if "
                 "there is none yet)");
   run->add_flag("--quiet", opt.quiet, "no progress output");
+  auto* jam = app.add_subcommand("jam", "jam a packing by compression (section [jam]: quasistatic FIRE or a rate)");
+  std::string jam_config;
+  std::vector<std::string> jam_sets;
+  shearjam::JamOptions jopt;
+  jam->add_option("CONFIG", jam_config, "TOML configuration file")->required();
+  jam->add_option("--set", jam_sets, "override a config key: section.key=value (repeatable)");
+  jam->add_option("--out", jopt.out_dir, "output directory (overrides output.dir)");
+  jam->add_flag("--force", jopt.force, "replace an output directory that holds another run");
+  jam->add_flag("--resume", jopt.resume, "continue the compression from its checkpoint");
+  jam->add_flag("--quiet", jopt.quiet, "no progress output");
   auto* render = app.add_subcommand("render", "draw a configuration of a run (PNG, SVG or PDF)");
   shearjam_cli::RenderArgs ra;
   render->add_option("RUN_DIR", ra.run_dir, "run directory")->required();
@@ -132,6 +143,25 @@ int main(int argc, char** argv) {
       }
       if (!rep.figures.empty())
         fmt::print("analyze: {} figures in {}: {}\n", rep.figures.size(), ao.out, fmt::join(rep.figures, " "));
+      return 0;
+    }
+    if (jam->parsed()) {
+      const auto cfg = shearjam::load_config(jam_config, jam_sets);
+      install_stop_handlers();
+      jopt.stop = &g_stop;
+      const auto r = shearjam::jam(cfg, jopt);
+      const auto& j = r.summary["jamming"];
+      if (r.already_finished) fmt::print("shearjam: the compression is already finished; nothing to do\n");
+      fmt::print("phi_J {:.10f}  Z_J {}  Z_J_side_once {}  rattlers {:.4f}  S2 {:.4f}  E/N {:.3e}  "
+                 "({} steps, {} FIRE iterations)\n",
+                 j["phi_J"].get<double>(), j["Z_J"].dump(), j["Z_J_side_once"].dump(),
+                 j["rattler_fraction"].get<double>(), j["S2"].get<double>(),
+                 j["energy_per_particle"].get<double>(), j["compressions"].get<long long>(),
+                 j["iterations"].get<long long>());
+      if (!j["converged"].get<bool>()) {
+        say("shearjam: warning: {}\n", j["status"].get<std::string>());
+        return 1;
+      }
       return 0;
     }
     const auto cfg = shearjam::load_config(config_path, sets);

@@ -114,6 +114,28 @@ const std::vector<Key>& schema() {
        }},
       {"init", "from", Kind::String,
        [](Config& c, const toml::node& n) { c.init.from = get_string(n, "init.from"); }},
+      {"jam", "protocol", Kind::String,
+       [](Config& c, const toml::node& n) { c.jam.protocol = get_string(n, "jam.protocol"); }},
+      {"jam", "phi_init", Kind::Float,
+       [](Config& c, const toml::node& n) { c.jam.phi_init = get_float(n, "jam.phi_init"); }},
+      {"jam", "dphi", Kind::Float,
+       [](Config& c, const toml::node& n) { c.jam.dphi = get_float(n, "jam.dphi"); }},
+      {"jam", "energy_low", Kind::Float,
+       [](Config& c, const toml::node& n) { c.jam.energy_low = get_float(n, "jam.energy_low"); }},
+      {"jam", "energy_high", Kind::Float,
+       [](Config& c, const toml::node& n) { c.jam.energy_high = get_float(n, "jam.energy_high"); }},
+      {"jam", "force_tol", Kind::Float,
+       [](Config& c, const toml::node& n) { c.jam.force_tol = get_float(n, "jam.force_tol"); }},
+      {"jam", "max_iterations", Kind::Int,
+       [](Config& c, const toml::node& n) { c.jam.max_iterations = get_int(n, "jam.max_iterations"); }},
+      {"jam", "max_compressions", Kind::Int,
+       [](Config& c, const toml::node& n) {
+         c.jam.max_compressions = get_int(n, "jam.max_compressions");
+       }},
+      {"jam", "rate", Kind::Float,
+       [](Config& c, const toml::node& n) { c.jam.rate = get_float(n, "jam.rate"); }},
+      {"jam", "pressure", Kind::Float,
+       [](Config& c, const toml::node& n) { c.jam.pressure = get_float(n, "jam.pressure"); }},
   };
   return keys;
 }
@@ -186,7 +208,7 @@ Config parse_config(const std::string& text, const std::string& source,
     const toml::table* st = sv.as_table();
     if (known_keys(section).empty())
       throw ConfigError(fmt::format("config: unknown section [{}] (allowed: system, shear, "
-                                    "integrator, output, init)",
+                                    "integrator, output, init, jam)",
                                     section));
     if (!st) throw ConfigError(fmt::format("config: {} must be a section [{}]", section, section));
     for (auto&& [kk, kv] : *st) {
@@ -263,6 +285,36 @@ void check_memory(const Config& c) {
            need / 1e9, have / 1e9, have / kBytesPerParticle));
 }
 
+void validate_jam(const JamConfig& j) {
+  auto num = [](double v) { return fmt_double(v); };
+  if (j.protocol != "quasistatic" && j.protocol != "rate")
+    fail("jam.protocol", nlohmann::json(j.protocol).dump(),
+         "is not a protocol (allowed: \"quasistatic\", \"rate\")");
+  if (!(j.phi_init > 0.0 && j.phi_init < 1.0))
+    fail("jam.phi_init", num(j.phi_init), "is out of range (allowed: 0 < phi_init < 1)");
+  if (!(j.dphi > 0.0 && j.dphi <= 0.1))
+    fail("jam.dphi", num(j.dphi), "is out of range (allowed: 0 < dphi <= 0.1)");
+  if (!(j.energy_low > 0.0 && j.energy_low < 1e-3))
+    fail("jam.energy_low", num(j.energy_low),
+         "is out of range (allowed: 0 < energy_low < 1e-3 k_e per particle)");
+  if (!(j.energy_high > j.energy_low && j.energy_high < 1e-3))
+    fail("jam.energy_high", num(j.energy_high),
+         fmt::format("is out of range (allowed: energy_low = {} < energy_high < 1e-3)",
+                     num(j.energy_low)));
+  if (!(j.force_tol > 0.0 && j.force_tol <= 1e-3))
+    fail("jam.force_tol", num(j.force_tol), "is out of range (allowed: 0 < force_tol <= 1e-3)");
+  if (j.max_iterations < 1 || j.max_iterations > 1'000'000'000'000)
+    fail("jam.max_iterations", std::to_string(j.max_iterations),
+         "is out of range (allowed: 1 <= max_iterations <= 1e12)");
+  if (j.max_compressions < 1 || j.max_compressions > 1'000'000)
+    fail("jam.max_compressions", std::to_string(j.max_compressions),
+         "is out of range (allowed: 1 <= max_compressions <= 1e6)");
+  if (!(j.rate > 0.0 && j.rate <= 1.0))
+    fail("jam.rate", num(j.rate), "is out of range (allowed: 0 < rate <= 1 per t0)");
+  if (!(j.pressure > 0.0 && j.pressure < 1.0))
+    fail("jam.pressure", num(j.pressure), "is out of range (allowed: 0 < pressure < 1)");
+}
+
 } // namespace
 
 void validate(const Config& c) {
@@ -321,6 +373,7 @@ void validate(const Config& c) {
   if (!(c.output.checkpoint_every > 0.0))
     fail("output.checkpoint_every", num(c.output.checkpoint_every),
          "is out of range (allowed: checkpoint_every > 0 wall seconds)");
+  validate_jam(c.jam);
   const double te = c.output.trajectory_every;
   if (!(te == 0.0 || (te >= step_strain && te <= sh.strain)))
     fail("output.trajectory_every", num(te),
@@ -348,13 +401,21 @@ std::string to_toml(const Config& c) {
                      "[integrator]\ndt = {}\n\n"
                      "[output]\ndir = {}\nsample_every = {}\ncheckpoint_every = {}\n"
                      "trajectory_every = {}\n\n"
-                     "[init]\nfrom = {}\n",
+                     "[init]\nfrom = {}\n\n"
+                     "[jam]\nprotocol = {}\nphi_init = {}\ndphi = {}\nenergy_low = {}\n"
+                     "energy_high = {}\nforce_tol = {}\nmax_iterations = {}\n"
+                     "max_compressions = {}\nrate = {}\npressure = {}\n",
                      c.system.N, fmt_double(c.system.alpha), fmt_double(c.system.phi),
                      fmt_double(c.system.radius_ratio), c.system.seed, fmt_double(c.shear.rate),
                      fmt_double(c.shear.strain), fmt_double(c.shear.discard),
                      fmt_double(c.integrator.dt), nlohmann::json(c.output.dir).dump(),
                      fmt_double(c.output.sample_every), fmt_double(c.output.checkpoint_every),
-                     fmt_double(c.output.trajectory_every), nlohmann::json(c.init.from).dump());
+                     fmt_double(c.output.trajectory_every), nlohmann::json(c.init.from).dump(),
+                     nlohmann::json(c.jam.protocol).dump(), fmt_double(c.jam.phi_init),
+                     fmt_double(c.jam.dphi), fmt_double(c.jam.energy_low),
+                     fmt_double(c.jam.energy_high), fmt_double(c.jam.force_tol),
+                     c.jam.max_iterations, c.jam.max_compressions, fmt_double(c.jam.rate),
+                     fmt_double(c.jam.pressure));
 }
 
 nlohmann::json to_json(const Config& c) {
@@ -372,7 +433,18 @@ nlohmann::json to_json(const Config& c) {
         {"sample_every", c.output.sample_every},
         {"checkpoint_every", c.output.checkpoint_every},
         {"trajectory_every", c.output.trajectory_every}}},
-      {"init", {{"from", c.init.from}}}};
+      {"init", {{"from", c.init.from}}},
+      {"jam",
+       {{"protocol", c.jam.protocol},
+        {"phi_init", c.jam.phi_init},
+        {"dphi", c.jam.dphi},
+        {"energy_low", c.jam.energy_low},
+        {"energy_high", c.jam.energy_high},
+        {"force_tol", c.jam.force_tol},
+        {"max_iterations", c.jam.max_iterations},
+        {"max_compressions", c.jam.max_compressions},
+        {"rate", c.jam.rate},
+        {"pressure", c.jam.pressure}}}};
 }
 
 } // namespace shearjam

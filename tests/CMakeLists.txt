@@ -18,6 +18,7 @@ add_executable(shearjam_unit_tests
   unit/test_fits.cpp
   unit/test_sweep_plan.cpp
   unit/test_trig.cpp
+  unit/test_fire.cpp
 )
 target_include_directories(shearjam_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(shearjam_unit_tests PRIVATE
@@ -98,3 +99,9 @@ add_test(NAME cli.sweep
 # only; address and UB checks stay on, and every other test keeps leak detection.
 set_tests_properties(cli.sweep PROPERTIES LABELS cli RUN_SERIAL TRUE
   ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+
+# Compression-driven jamming end to end (summary keys, isostaticity, resume, rate protocol).
+add_test(NAME cli.jam
+  COMMAND ${CMAKE_COMMAND} -E env SHEARJAM=$<TARGET_FILE:shearjam>
+          bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/test_jam.sh ${CMAKE_CURRENT_BINARY_DIR}/cli-jam)
+set_tests_properties(cli.jam PROPERTIES LABELS cli)

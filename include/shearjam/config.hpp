@@ -56,12 +56,29 @@ struct InitConfig {
   std::string from; // GSD file to start from (its last frame); empty = random placement
 };
 
+// Compression-driven jamming (`shearjam jam`, src/jam.cpp). Ignored by `shearjam run`.
+struct JamConfig {
+  std::string protocol = "quasistatic"; // "quasistatic" (FIRE at each step) or "rate"
+  double phi_init = 0.5;      // packing fraction of the random start, (0, 1)
+  double dphi = 1e-3;         // first packing-fraction step, (0, 0.1]
+  // Jammed when the minimised elastic energy per particle lies in [energy_low, energy_high]
+  // (k_e; O'Hern et al., PRE 68, 011306 (2003): 1e-16 .. 2e-16), 0 < low < high < 1e-3.
+  double energy_low = 1e-16;
+  double energy_high = 2e-16;
+  double force_tol = 1e-13;   // FIRE converged below this generalised force (k_e/2R_s), > 0
+  std::int64_t max_iterations = 2'000'000; // FIRE iterations per minimisation, >= 1
+  std::int64_t max_compressions = 2000;    // packing-fraction steps, >= 1
+  double rate = 1e-4;         // "rate": compression rate (1/t0), phi grows as exp(2 rate t)
+  double pressure = 1e-4;     // "rate": stop when p first exceeds this (k_e/(2R_s)^2), > 0
+};
+
 struct Config {
   SystemConfig system;
   ShearConfig shear;
   IntegratorConfig integrator;
   OutputConfig output;
   InitConfig init;
+  JamConfig jam;
 };
 
 // Parses TOML text (source names the file in messages), applies "section.key=value"

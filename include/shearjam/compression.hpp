@@ -1,0 +1,68 @@
+#pragma once
+// The two compression protocols of `shearjam jam` (jam.hpp) on an in-memory packing; files,
+// checkpoints and the summary are jam.cpp's.
+#include <csignal>
+#include <cstdint>
+#include <functional>
+
+#include "shearjam/box.hpp"
+#include "shearjam/config.hpp"
+#include "shearjam/fire.hpp"
+#include "shearjam/neighbor_list.hpp"
+#include "shearjam/particles.hpp"
+
+namespace shearjam {
+
+// Packing fraction of particles p in a square box of side L (Eq. 2).
+double phi_of(const Particles& p, double L);
+
+// Rescales centres and box affinely to packing fraction phi (orientations unchanged) and
+// invalidates the neighbour list. The box's Lees-Edwards offset must be 0.
+void rescale_to(Particles& p, Box& box, NeighborList& nl, double phi);
+
+// State of the quasistatic protocol between two minimisations: with the particles of that
+// moment it determines the rest of the run exactly (every minimisation starts from rest with
+// a freshly built neighbour list).
+struct QuasistaticState {
+  double phi = 0.0, dphi = 0.0;
+  int direction = 0;             // +1 growing, -1 shrinking, 0 before the first step
+  bool minimized = false;        // the packing at phi has been minimised
+  std::int64_t compressions = 0; // packing-fraction steps done
+  std::int64_t iterations = 0;   // FIRE iterations, all minimisations
+  std::int64_t unconverged = 0;  // minimisations that reached max_iterations
+  std::int64_t last_iterations = 0;
+  double energy = 0.0;           // minimised energy per particle at phi (k_e)
+  double max_force = 0.0;        // residual generalised force of the last minimisation
+  // "rate" only: the compression that precedes the bisection (steps < 0: not done yet)
+  std::int64_t rate_steps = -1;
+  double rate_phi = 0.0, rate_pressure = 0.0;
+  bool rate_reached = false;
+};
+
+enum class JamOutcome { Jammed, TooManySteps, StepUnderflow, Stopped };
+const char* to_string(JamOutcome o);
+
+// Runs the quasistatic protocol from `st` (phi_init, dphi set; or a checkpointed state) to its
+// end. on_minimized(st, p, box) is called after every minimisation with the new boundary
+// state. On Stopped the particles are half-minimised: restore the last boundary state.
+JamOutcome compress_quasistatic(Particles& p, Box& box, NeighborList& nl, const JamConfig& jc,
+                                const FireParams& fp, QuasistaticState& st,
+                                const std::function<void(const QuasistaticState&, const Particles&,
+                                                         const Box&)>& on_minimized);
+
+struct RateCompression {
+  std::int64_t steps = 0;
+  double phi = 0.0;      // packing fraction reached
+  double pressure = 0.0; // elastic pressure at the stop
+  bool stopped = false;  // by the stop flag (nothing kept: the protocol restarts on resume)
+  bool reached = false;  // p exceeded jam.pressure before phi reached 1
+};
+
+// The "rate" protocol's compression: overdamped Heun steps (dt) with v = -rate r + F/A and
+// omega = tau/(I A), box side L0 exp(-rate n dt) from the step count n, until the elastic
+// pressure first exceeds jc.pressure (checked every step) or phi would pass phi_stop.
+RateCompression compress_at_rate(Particles& p, Box& box, NeighborList& nl, const JamConfig& jc,
+                                 double dt, const volatile std::sig_atomic_t* stop,
+                                 double phi_stop = 0.999);
+
+} // namespace shearjam

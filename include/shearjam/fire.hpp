@@ -1,0 +1,74 @@
+#pragma once
+// Energy minimisation to mechanical equilibrium with FIRE 2.0 (Bitzek et al., PRL 97, 170201
+// (2006); Guenole et al., Comput. Mater. Sci. 175, 109584 (2020): semi-implicit Euler, mixing
+// after the velocity update, half a step back on uphill motion) over positions and
+// orientations, in a fixed box (its Lees-Edwards offset is kept).
+//
+// Generalised coordinates q_i = (x_i, y_i, l_i theta_i) with l_i = kRotationScale sqrt(I_i), a
+// multiple of the particle's radius of gyration (I per unit area, Eq. 72), so that every
+// coordinate is a length (2R_s) and every generalised force (F_x, F_y, tau / l_i) a force
+// (k_e / 2R_s): the residual compares like with like and one time step serves both. Unit
+// "masses".
+#include <csignal>
+#include <cstdint>
+
+#include "shearjam/box.hpp"
+#include "shearjam/forces.hpp"
+#include "shearjam/neighbor_list.hpp"
+#include "shearjam/particles.hpp"
+
+namespace shearjam {
+
+// Rotations are slowed by l_i = 3 sqrt(I_i): with l_i = sqrt(I_i) the orientations of alpha = 4
+// rods chatter across the cusp of the energy at parallel side-side contacts and a dilute
+// packing (phi = 0.50, N = 256) took ~1e6 iterations per minimisation; with 3 sqrt(I) the first
+// 30 steps took 4.8e3 iterations in all (10 sqrt(I): no faster). Disks have no torques.
+inline constexpr double kRotationScale = 3.0;
+
+struct FireParams {
+  // Converged when the largest generalised force on any particle is below force_tol
+  // (k_e / 2R_s). An unjammed packing converges too: its overlaps open and the forces decay
+  // to zero (a residual force f leaves an energy ~ N f^2, far below any jamming window).
+  double force_tol = 1e-13;
+  // Also converged when the energy per particle (checked every 64 iterations) falls below
+  // energy_floor (k_e; 0: never): for the jamming protocol a packing this far below its window
+  // is decided unjammed, and the last decades of an unjammed relaxation are the slowest.
+  double energy_floor = 0.0;
+  std::int64_t max_iterations = 2'000'000;
+  // Time steps (t0 with unit mass). A harmonic contact has stiffness ~ 1/d_ij^2 <= 1, so
+  // plain dynamics would need dt < ~0.7; FIRE's restart on uphill motion keeps larger steps
+  // safe, and the slow modes of near-jammed packings (floppy clusters, the cusp of the energy
+  // at parallel side-side contacts) relax faster with larger steps, but too large ones chatter:
+  // a whole N = 256 disk compression (jam.phi_init = 0.7) took 2.6e5, 1.1e5, 4.9e6 iterations
+  // with dt_max = 0.2, 0.5, 1.0.
+  double dt_start = 0.1, dt_max = 0.5, dt_min = 0.01;
+  // No particle moves more than this per iteration (2R_s): large first overlaps of a random
+  // start must not push spines through each other.
+  double max_move = 0.05;
+  int n_delay = 20;
+  double f_inc = 1.1, f_dec = 0.5, alpha_start = 0.25, f_alpha = 0.99;
+  // Polled every iteration: when non-zero the minimisation returns at once with stopped set
+  // (the configuration is then half-minimised; the caller restores its own copy).
+  const volatile std::sig_atomic_t* stop = nullptr;
+};
+
+struct FireResult {
+  bool converged = false;
+  bool stopped = false;
+  std::int64_t iterations = 0;
+  double energy = 0.0;    // total elastic energy (k_e)
+  double max_force = 0.0; // largest generalised force of the final configuration
+  ForceTotals totals;     // pair-loop totals of the final configuration
+};
+
+// Minimises the elastic energy of p in box from its current configuration. Positions stay
+// wrapped into the box and the neighbour list stays valid (rebuilt as needed, at the box's
+// total strain gamma_total). f is scratch sized to p. Throws BlowUp-like std::runtime_error
+// if two spines cross.
+FireResult fire_minimize(Particles& p, const Box& box, NeighborList& nl, double gamma_total,
+                         ForceField& f, const FireParams& par = {});
+
+// Largest generalised force (F_x, F_y, tau / sqrt(I)) over the particles of an evaluation.
+double max_generalized_force(const Particles& p, const ForceField& f);
+
+} // namespace shearjam

@@ -1,0 +1,129 @@
+#include "shearjam/fire.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fmt/format.h>
+#include <vector>
+
+#include "shearjam/integrator.hpp"
+
+namespace shearjam {
+
+double max_generalized_force(const Particles& p, const ForceField& f) {
+  double m2 = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double t = f.tau[i] * f.tau[i] / p.I[i];
+    m2 = std::max(m2, std::max(f.fx[i] * f.fx[i] + f.fy[i] * f.fy[i], t));
+  }
+  return std::sqrt(m2);
+}
+
+namespace {
+
+// The minimiser's state: velocities of the generalised coordinates and 1/l_i.
+struct FireState {
+  std::vector<double> vx, vy, vw, inv_l;
+  explicit FireState(const Particles& p) : vx(p.size()), vy(p.size()), vw(p.size()), inv_l(p.size()) {
+    for (std::size_t i = 0; i < p.size(); ++i) inv_l[i] = 1.0 / (kRotationScale * std::sqrt(p.I[i]));
+  }
+};
+
+void evaluate(const Particles& p, const Box& box, NeighborList& nl, double g, ForceField& f,
+              ForceTotals& tot, bool totals, std::int64_t it) {
+  nl.update(p, box, g);
+  compute_forces(p, box, nl, f, tot, totals);
+  if (tot.crossed > 0)
+    throw BlowUp(fmt::format("minimisation: spines of particles {} and {} crossed at iteration {}",
+                             tot.crossed_i, tot.crossed_j, it),
+                 it, 0.0);
+}
+
+// Moves every particle by h times its generalised velocity and wraps it into the box.
+void move(Particles& p, const Box& box, NeighborList& nl, double g, const FireState& s, double h) {
+  const double L = box.L;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    double x = p.x[i] + h * s.vx[i], y = p.y[i] + h * s.vy[i];
+    p.theta[i] += h * s.vw[i] * s.inv_l[i];
+    if (y < 0.0 || y >= L || x < 0.0 || x >= L) {
+      const Box::Shift sh = box.wrap(x, y);
+      nl.on_wrap(i, sh.ny, sh.nx, box, g);
+    }
+    p.x[i] = x;
+    p.y[i] = y;
+  }
+}
+
+} // namespace
+
+FireResult fire_minimize(Particles& p, const Box& box, NeighborList& nl, double g, ForceField& f,
+                         const FireParams& par) {
+  const std::size_t n = p.size();
+  f.resize(n);
+  FireState s(p);
+  FireResult r;
+  double dt = par.dt_start, a = par.alpha_start;
+  double last_h = 0.0; // the last move's step, undone by half on an uphill move
+  int n_pos = 0;
+  for (std::int64_t it = 0;; ++it) {
+    const bool check_energy = par.energy_floor > 0.0 && (it & 63) == 0;
+    evaluate(p, box, nl, g, f, r.totals, check_energy, it);
+    r.iterations = it;
+    r.max_force = max_generalized_force(p, f);
+    if (r.max_force < par.force_tol ||
+        (check_energy && r.totals.energy < par.energy_floor * static_cast<double>(n))) {
+      r.converged = true;
+      break;
+    }
+    if (it >= par.max_iterations) break;
+    if (par.stop && *par.stop) {
+      r.stopped = true;
+      return r;
+    }
+    double P = 0.0, vv = 0.0, ff = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double fw = f.tau[i] * s.inv_l[i];
+      P += f.fx[i] * s.vx[i] + f.fy[i] * s.vy[i] + fw * s.vw[i];
+    }
+    if (P > 0.0) {
+      if (++n_pos > par.n_delay) {
+        dt = std::min(dt * par.f_inc, par.dt_max);
+        a *= par.f_alpha;
+      }
+    } else {
+      n_pos = 0;
+      if (it > par.n_delay) dt = std::max(dt * par.f_dec, par.dt_min);
+      a = par.alpha_start;
+      move(p, box, nl, g, s, -0.5 * last_h); // step back half of the uphill move
+      std::fill(s.vx.begin(), s.vx.end(), 0.0);
+      std::fill(s.vy.begin(), s.vy.end(), 0.0);
+      std::fill(s.vw.begin(), s.vw.end(), 0.0);
+    }
+    // semi-implicit Euler: v += dt F, then the FIRE mixing towards the force direction
+    double vmax2 = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double fw = f.tau[i] * s.inv_l[i];
+      s.vx[i] += dt * f.fx[i];
+      s.vy[i] += dt * f.fy[i];
+      s.vw[i] += dt * fw;
+      vv += s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i] + s.vw[i] * s.vw[i];
+      ff += f.fx[i] * f.fx[i] + f.fy[i] * f.fy[i] + fw * fw;
+    }
+    const double mix = ff > 0.0 ? a * std::sqrt(vv / ff) : 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      s.vx[i] = (1.0 - a) * s.vx[i] + mix * f.fx[i];
+      s.vy[i] = (1.0 - a) * s.vy[i] + mix * f.fy[i];
+      s.vw[i] = (1.0 - a) * s.vw[i] + mix * f.tau[i] * s.inv_l[i];
+      vmax2 = std::max(vmax2, std::max(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i], s.vw[i] * s.vw[i]));
+    }
+    // no particle moves more than max_move in one iteration
+    const double vmax = std::sqrt(vmax2);
+    const double h = vmax * dt > par.max_move ? par.max_move / vmax : dt;
+    move(p, box, nl, g, s, h);
+    last_h = h;
+  }
+  evaluate(p, box, nl, g, f, r.totals, true, r.iterations);
+  r.energy = r.totals.energy;
+  return r;
+}
+
+} // namespace shearjam

@@ -1,0 +1,83 @@
+#!/usr/bin/env bash
+# `shearjam jam` end to end: the summary's jamming block (the names other tools read), the
+# isostatic count of a jammed disk packing, final.gsd as the init.from of a shear run, SIGTERM
+# and --resume giving the uninterrupted result bit for bit, a finished run left alone, the
+# "rate" protocol, and an occupied directory refused.
+source "$(dirname "${BASH_SOURCE[0]}")/common.sh" "$1"
+
+printf '[system]\nN = 128\nalpha = 0.0\nseed = 4\n[jam]\nphi_init = 0.75\n' > disks.toml
+"$SHEARJAM" jam disks.toml --out d --quiet > out.txt || fail "jam run"
+grep -q "^phi_J 0.8" out.txt || fail "no phi_J line: $(cat out.txt)"
+$py - d/summary.json <<'PY' || fail "jamming block"
+import json, sys
+s = json.load(open(sys.argv[1]))
+j = s["jamming"]
+for k in ["phi_J", "Z_J", "Z_J_side_once", "rattler_fraction", "frac_side_side", "frac_tip_side",
+          "frac_tip_tip", "S2", "iterations", "residual_force", "energy_per_particle", "converged"]:
+    assert k in j, k
+assert j["converged"] and j["protocol"] == "quasistatic"
+assert 0.80 < j["phi_J"] < 0.87, j["phi_J"]
+cfg = s["config"]["jam"]
+assert cfg["energy_low"] <= j["energy_per_particle"] <= cfg["energy_high"]
+assert j["residual_force"] < cfg["force_tol"]
+# isostatic: a rigid periodic disk packing of N' non-rattlers has at least 2 (N' - 1) + 1
+# contacts (O'Hern et al. 2003); at the onset it has exactly that, or a contact more
+n = 128 * (1 - j["rattler_fraction"])
+nc = j["Z_J"] * n / 2
+assert abs(n - round(n)) < 1e-9 and abs(nc - round(nc)) < 1e-9
+assert 2 * (round(n) - 1) + 1 <= round(nc) <= 2 * round(n) + 1, (n, nc)
+assert j["Z_J"] == j["Z_J_side_once"] and j["frac_tip_tip"] == 1.0  # disks: one contact type
+print(f"{s['jamming']['phi_J']:.17g}", file=open("phiJ.txt", "w"))
+PY
+
+# the jammed packing starts a shear run at its own packing fraction
+printf '[system]\nN = 128\nalpha = 0.0\nphi = %s\n[shear]\nrate = 1e-3\nstrain = 0.05\ndiscard = 0.0\n[init]\nfrom = "d/final.gsd"\n' \
+  "$(cat phiJ.txt)" > shear.toml
+"$SHEARJAM" run shear.toml --out s --quiet > /dev/null || fail "shear run from the jammed packing"
+
+# finished: --resume changes nothing
+before=$(fingerprint d)
+"$SHEARJAM" jam disks.toml --out d --resume --quiet > out2.txt || fail "resume of a finished run"
+grep -q "already finished" out2.txt || fail "no 'already finished': $(cat out2.txt)"
+[ "$(fingerprint d)" = "$before" ] || fail "resume of a finished run changed files"
+set +e
+"$SHEARJAM" jam disks.toml --out d --quiet 2> err.txt
+rc=$?
+set -e
+[ $rc -eq 2 ] && grep -q "already holds a run" err.txt || fail "occupied directory: exit $rc, $(cat err.txt)"
+
+# interrupted and resumed (checkpoints at every minimisation) = uninterrupted, bit for bit
+printf '[system]\nN = 512\nalpha = 0.0\nseed = 2\n[jam]\nphi_init = 0.78\n[output]\ncheckpoint_every = 0.001\n' > big.toml
+"$SHEARJAM" jam big.toml --out full --quiet > /dev/null || fail "uninterrupted jam"
+"$SHEARJAM" jam big.toml --out cut --quiet > /dev/null 2> cut.err &
+pid=$!
+sleep 0.5
+kill -TERM $pid
+set +e
+wait $pid
+rc=$?
+set -e
+if [ $rc -eq 4 ]; then
+  grep -q "checkpoint written" cut.err || fail "no checkpoint message: $(cat cut.err)"
+  "$SHEARJAM" jam big.toml --out cut --resume --quiet > /dev/null || fail "resume"
+else
+  echo "note: the compression finished before SIGTERM (exit $rc); resume not exercised" >&2
+fi
+$py - full/summary.json cut/summary.json <<'PY' || fail "resumed compression differs"
+import json, sys
+a, b = (json.load(open(f))["jamming"] for f in sys.argv[1:3])
+assert a == b, [k for k in a if a[k] != b.get(k)]
+PY
+cmp full/final.gsd cut/final.gsd || fail "final.gsd differs after resume"
+
+# "rate": compression in the model's dynamics, then the bisection
+printf '[system]\nN = 64\nalpha = 0.0\nseed = 1\n[jam]\nprotocol = "rate"\nphi_init = 0.7\nrate = 1e-3\npressure = 1e-3\n' > rate.toml
+"$SHEARJAM" jam rate.toml --out r --quiet > /dev/null || fail "rate protocol"
+$py - r/summary.json <<'PY' || fail "rate block"
+import json, sys
+j = json.load(open(sys.argv[1]))["jamming"]
+rc = j["rate_compression"]
+assert rc["reached"] and rc["pressure"] > 1e-3 and rc["steps"] > 0 and 0.7 < rc["phi"] < 0.9, rc
+assert j["converged"] and 0.78 < j["phi_J"] < 0.88, j
+PY
+echo "jam: all checks passed"
