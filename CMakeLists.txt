@@ -84,6 +84,7 @@ add_library(shearjam_analysis
   src/analysis/render.cpp
   src/analysis/least_squares.cpp
   src/analysis/runs.cpp
+  src/analysis/compression.cpp
   src/analysis/rheology.cpp
   src/analysis/fits.cpp
   src/analysis/analysis_config.cpp

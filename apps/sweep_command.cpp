@@ -51,12 +51,14 @@ const char* state_name(State s) {
   return "?";
 }
 
-// Finished: summary.json written for the point's full length (as `shearjam run` decides).
-bool finished(const fs::path& dir, const shearjam::Config& c) {
+// Finished: summary.json written for the point's full length (as `shearjam run` decides), or
+// for a compression, with its jamming block.
+bool finished(const fs::path& dir, const shearjam::Config& c, const std::string& command) {
   std::ifstream in(dir / "summary.json");
   if (!in) return false;
   try {
     const auto j = nlohmann::json::parse(in);
+    if (command == "jam") return j.contains("jamming");
     return j.at("performance").at("steps").get<long long>() ==
            shearjam::steps_for(c.shear.strain, c.shear.rate, c.integrator.dt);
   } catch (const nlohmann::json::exception&) {
@@ -79,8 +81,10 @@ struct Sweep {
   void scan() {
     state.assign(plan.points.size(), State::New);
     for (std::size_t i = 0; i < plan.points.size(); ++i) {
-      if (finished(dir(static_cast<int>(i)), plan.points[i].config)) state[i] = State::Done;
-      else if (fs::exists(dir(static_cast<int>(i)) / "checkpoint.bin")) state[i] = State::Interrupted;
+      const fs::path d = dir(static_cast<int>(i));
+      if (finished(d, plan.points[i].config, plan.command)) state[i] = State::Done;
+      else if (fs::exists(d / "checkpoint.bin") || fs::exists(d / "jam-state.json"))
+        state[i] = State::Interrupted;
     }
     order.resize(plan.points.size());
     for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
@@ -105,7 +109,7 @@ struct Sweep {
   std::vector<std::string> command(int i) const {
     const fs::path cfg = out / ".sweep" / fmt::format("point-{}.toml", i);
     shearjam::write_file_atomic(cfg.string(), shearjam::to_toml(plan.points[i].config));
-    std::vector<std::string> argv = {"shearjam", "run", cfg.string(), "--out", dir(i).string(), "--resume", "--quiet"};
+    std::vector<std::string> argv = {"shearjam", plan.command, cfg.string(), "--out", dir(i).string(), "--resume", "--quiet"};
     const int dep = plan.points[i].depends_on;
     if (dep >= 0) {
       argv.push_back("--set");

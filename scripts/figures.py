@@ -263,9 +263,24 @@ for q, name, y0lab, nlab in [("p", "08_p0_n", "p₀", "n"), ("sigma", "10_sigma0
     axs[0].legend(fontsize=7)
     save(fig, name)
 
+# compression-driven jamming (shearjam jam; the paper's Ref. 25 points): mean over seeds per
+# (protocol, N), drawn as crosses in Figs. 9, 17, 18
+comp = [e for e in fits.get("compression", []) if e.get("phi_J")]
+
+
+def comp_plot(ax, key, label=None, **kw):
+    for (proto, n) in sorted({(e["protocol"], e["N"]) for e in comp}):
+        es = sorted([e for e in comp if (e["protocol"], e["N"]) == (proto, n) and e.get(key)], key=lambda e: e["alpha"])
+        if es:
+            ax.errorbar([e["alpha"] for e in es], [e[key]["mean"] for e in es],
+                        yerr=[e[key]["err"] or 0.0 for e in es], marker="x", ls=":", capsize=2,
+                        label=label if label else f"compression ({proto}, N = {n})", **kw)
+            label = "_nolegend_" if label else None
+
+
 # Fig. 9: phi_J vs alpha
 pj = fits.get("phi_J", [])
-if pj:
+if pj or comp:
     fig, ax = plt.subplots(figsize=(5, 3.6))
     for q in ("p", "sigma"):
         for m in ("power", "quadratic"):
@@ -277,7 +292,9 @@ if pj:
     if sc:
         ax.errorbar([e["alpha"] for e in sc], [e["phi_J"] for e in sc], yerr=[e["phi_J_err"] for e in sc], marker="s",
                     ls="none", label="critical scaling")
-    if len({e["alpha"] for e in pj}) > 1 and min(e["alpha"] for e in pj) > 0:
+    comp_plot(ax, "phi_J", color="k")
+    alphas = {e["alpha"] for e in pj} | {e["alpha"] for e in comp}
+    if len(alphas) > 1 and min(alphas) > 0:
         ax.set_xscale("log")
     ax.set_xlabel("asphericity α")
     ax.set_ylabel("jamming packing φ_J")
@@ -318,8 +335,9 @@ if points:
 # (filled: each alpha's smallest rate; open: the next-smallest, the paper's open symbols)
 zj = sorted(fits.get("Z_J", []), key=lambda e: e["alpha"])
 rank_style = {0: dict(marker="o"), 1: dict(marker="o", mfc="none", ls="--")}
-if zj:
+if zj or comp:
     fig, ax = plt.subplots(figsize=(5, 3.6))
+    comp_plot(ax, "Z_J", color="k")
     for rank, kw in rank_style.items():
         es = [e for e in zj if e.get("rate_rank", 0) == rank]
         if es:
@@ -337,9 +355,10 @@ if zj:
             if es:
                 ax.errorbar([e["alpha"] for e in es], [e[k] for e in es], yerr=[e[k + "_err"] for e in es], capsize=2,
                             color=colour, label=lab if rank == 0 else None, **kw)
+        comp_plot(ax, k, color=colour, label=f"{lab}, compression")
     ax.set_xlabel("asphericity α")
     ax.set_ylabel("fraction of contacts at φ_J")
-    ax.set_title("filled: smallest γ̇, open: next-smallest", fontsize=8)
+    ax.set_title("filled: smallest γ̇, open: next-smallest, ×: compression", fontsize=8)
     ax.legend(fontsize=7)
     save(fig, "18_contact_types")
 

@@ -134,6 +134,11 @@ double estimated_cost_seconds(const Config& c) {
   return steps * static_cast<double>(c.system.N) * (c.system.alpha > 0 ? 170e-9 : 65e-9);
 }
 
+double estimated_jam_cost_seconds(const Config& c) {
+  const double n = static_cast<double>(c.system.N);
+  return c.system.alpha > 0 ? 1.0 * n * n / 64.0 : 0.004 * n;
+}
+
 SweepPlan parse_sweep_plan(const std::string& text, const std::string& source) {
   toml::table tbl;
   try {
@@ -148,6 +153,14 @@ SweepPlan parse_sweep_plan(const std::string& text, const std::string& source) {
   if (const auto* sw = tbl["sweep"].as_table()) {
     for (auto&& [k, v] : *sw) {
       const std::string key(k.str());
+      if (key == "command") {
+        const auto* c = v.as_string();
+        if (!c || (c->get() != "run" && c->get() != "jam"))
+          throw ConfigError("sweep: sweep.command must be \"run\" (shear runs, the default) or "
+                            "\"jam\" (compressions)");
+        plan.command = c->get();
+        continue;
+      }
       if (key == "follow") {
         if (!(follow = v.as_table()))
           throw ConfigError("sweep: sweep.follow must be a section ([sweep.follow.\"section.key\"])");
@@ -191,6 +204,9 @@ SweepPlan parse_sweep_plan(const std::string& text, const std::string& source) {
     if (const auto* from = init->get("from"); from && from->is_string() && from->as_string()->get() == "previous") {
       plan.init_previous = true;
       tbl["init"].as_table()->erase("from");
+      if (plan.command == "jam")
+        throw ConfigError("sweep: [init] from = \"previous\" chains shear rates; a jam sweep "
+                          "starts every point from a random placement (allowed: no init.from)");
     }
   std::stringstream base;
   base << tbl;
@@ -212,7 +228,8 @@ SweepPlan parse_sweep_plan(const std::string& text, const std::string& source) {
     } catch (const ConfigError& e) {
       throw ConfigError(fmt::format("sweep point {}: {}", p.name, e.what()));
     }
-    p.cost_seconds = estimated_cost_seconds(p.config);
+    p.cost_seconds = plan.command == "jam" ? estimated_jam_cost_seconds(p.config)
+                                           : estimated_cost_seconds(p.config);
     plan.points.push_back(std::move(p));
     more = false;
     for (std::size_t a = values.size(); a-- > 0;) {

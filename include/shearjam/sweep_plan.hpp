@@ -4,7 +4,8 @@
 // of the axes gives the state points, each an ordinary run directory with a readable name
 // (alpha=4/phi=0.9000/rate=1e-05/seed=1). [sweep.follow."section.key"] gives keys that change
 // together with one axis (a strain and discard per rate), one value per value of that axis; they
-// are not part of the names. Every point is validated when the plan is read.
+// are not part of the names. `command = "jam"` in [sweep] makes every point a `shearjam jam`
+// compression instead of a shear run. Every point is validated when the plan is read.
 #include <string>
 #include <vector>
 
@@ -25,6 +26,7 @@ struct SweepPoint {
 };
 
 struct SweepPlan {
+  std::string command = "run";   // [sweep] command: "run" (shear) or "jam" (compression)
   std::vector<std::string> axes; // config keys swept, in plan order
   std::vector<SweepPoint> points;
   bool init_previous = false;
@@ -37,5 +39,9 @@ SweepPlan parse_sweep_plan(const std::string& toml_text, const std::string& sour
 // Single-core wall-time estimate of a run (seconds), from the benchmarks in the README:
 // ~65 ns per particle-step for disks, ~170 ns for rods.
 double estimated_cost_seconds(const Config& c);
+// The same for a `shearjam jam` compression, a coarse guess from the runs in the README:
+// disks ~4 ms per particle (N = 256: 0.5-1.3 s), rods ~N^2/64 s (alpha = 1, N = 64: 35-225 s,
+// N = 256: 416 s); FIRE near jamming dominates, its iterations vary tenfold between seeds.
+double estimated_jam_cost_seconds(const Config& c);
 
 } // namespace shearjam

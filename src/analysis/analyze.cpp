@@ -39,7 +39,7 @@ AnalyzeReport analyze(const AnalyzeOptions& opt) {
   AnalyzeReport rep;
   const Collection col = collect_runs(opt.inputs);
   rep.warnings = col.warnings;
-  if (col.runs.empty()) {
+  if (col.runs.empty() && col.jams.empty()) {
     std::string why;
     for (const auto& w : col.warnings) why += "; " + w;
     throw ConfigError(fmt::format("analyze: no finished run (summary.json) under the given directories{}; "
@@ -69,6 +69,11 @@ AnalyzeReport analyze(const AnalyzeOptions& opt) {
   write_file_atomic((out / "runs.csv").string(), runs_csv(col.runs));
   write_file_atomic((out / "points.csv").string(), points_csv(points));
   nlohmann::json fits = analyze_points(points, cfg);
+  fits["compression"] = compression_summary(col.jams);
+  if (!col.jams.empty())
+    write_file_atomic((out / "jamming.csv").string(), jamming_csv(col.jams));
+  else
+    fs::remove(out / "jamming.csv");
   fits["config"] = {{"herschel_bulkley", {{"rate_max", cfg.hb_rate_max}}},
                     {"scaling", {{"alpha", cfg.scaling_alpha}, {"phi_min", cfg.phi_min},
                                  {"phi_max", cfg.phi_max}, {"rate_max", cfg.scaling_rate_max},

@@ -111,6 +111,27 @@ void z_j_section(std::ostringstream& o, const nlohmann::json& fits) {
   o << "\n";
 }
 
+void compression_section(std::ostringstream& o, const nlohmann::json& fits) {
+  if (!fits.contains("compression") || fits["compression"].empty()) return;
+  o << "## Compression-driven jamming (`shearjam jam`)\n\nMean over seeds, error sd/√n "
+       "(`jamming.csv` has every run).\n\n| α | N | protocol | runs | φ_J | Z_J | Z_J side–side "
+       "once | side–side | tip–side | tip–tip | rattlers | S₂ |\n"
+       "|---|---|---|---|---|---|---|---|---|---|---|---|\n";
+  auto q = [](const nlohmann::json& e, const char* k) {
+    if (!e.contains(k) || e[k].is_null()) return std::string("—");
+    return pm(nlohmann::json{{"v", e[k]["mean"]}, {"v_err", e[k]["err"]}}, "v");
+  };
+  for (const auto& e : fits["compression"]) {
+    const int bad = e.value("not_converged", 0);
+    o << fmt::format("| {} | {} | {} | {}{} | {} | {} | {} | {} | {} | {} | {} | {} |\n", g(e, "alpha"),
+                     e.value("N", 0LL), e.value("protocol", std::string()), e.value("runs", 0),
+                     bad ? fmt::format(" (+{} not jammed)", bad) : "", q(e, "phi_J"), q(e, "Z_J"),
+                     q(e, "Z_J_side_once"), q(e, "frac_side_side"), q(e, "frac_tip_side"),
+                     q(e, "frac_tip_tip"), q(e, "rattler_fraction"), q(e, "S2"));
+  }
+  o << "\n";
+}
+
 void points_section(std::ostringstream& o, const std::vector<StatePoint>& points) {
   o << "## State points\n\nDuplicates (seeds) combined with inverse-variance weights; strain = "
        "strain averaged, "
@@ -148,6 +169,7 @@ std::string report_markdown(const std::vector<std::string>& inputs, std::size_t 
   hb_section(o, fits);
   scaling_section(o, fits);
   z_j_section(o, fits);
+  compression_section(o, fits);
   points_section(o, points);
   if (!figures.empty()) {
     o << "## Figures\n\n";

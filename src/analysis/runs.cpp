@@ -17,7 +17,7 @@ namespace shearjam {
 namespace {
 
 bool looks_like_run(const fs::path& d) {
-  for (const char* f : {"config.toml", "checkpoint.bin", "timeseries.h5"})
+  for (const char* f : {"config.toml", "checkpoint.bin", "timeseries.h5", "jam-state.json"})
     if (fs::exists(d / f)) return true;
   return false;
 }
@@ -85,6 +85,20 @@ void scan(const fs::path& root, Collection& c, std::set<std::string>& seen) {
         c.warnings.push_back(fmt::format("{}: no summary.json (run in progress, failed or "
                                          "incomplete), left out", d.string()));
       continue;
+    }
+    if (std::ifstream jin(d / "summary.json"); jin) { // a compression, not a shear run
+      nlohmann::json j;
+      try {
+        j = nlohmann::json::parse(jin);
+      } catch (const nlohmann::json::exception&) {
+      }
+      if (j.is_object() && j.contains("jamming")) {
+        JamRecord jr;
+        const std::string err = read_jam_summary(j, d.string(), jr);
+        if (!err.empty()) c.warnings.push_back(fmt::format("{}: {}, left out", d.string(), err));
+        else c.jams.push_back(std::move(jr));
+        continue;
+      }
     }
     RunRecord r;
     const std::string err = read_summary(d, r);

@@ -80,4 +80,32 @@ rc = j["rate_compression"]
 assert rc["reached"] and rc["pressure"] > 1e-3 and rc["steps"] > 0 and 0.7 < rc["phi"] < 0.9, rc
 assert j["converged"] and 0.78 < j["phi_J"] < 0.88, j
 PY
+# a sweep of compressions: [sweep] command = "jam"; a re-run finds them done
+printf '[system]\nN = 64\nalpha = 0.0\n[jam]\nphi_init = 0.75\n[sweep]\ncommand = "jam"\n"system.seed" = [1, 2]\n' > plan.toml
+"$SHEARJAM" sweep plan.toml --out sw --jobs 2 --quiet > sw.txt 2>&1 || fail "jam sweep: $(cat sw.txt)"
+for s in 1 2; do grep -q '"jamming"' "sw/seed=$s/summary.json" || fail "sweep point seed=$s"; done
+"$SHEARJAM" sweep plan.toml --out sw --jobs 2 --dry-run > dry.txt 2>&1 || fail "dry run"
+grep -q "done" dry.txt && ! grep -q " new" dry.txt || fail "re-run of a finished jam sweep: $(cat dry.txt)"
+printf '[system]\nN = 64\n[init]\nfrom = "previous"\n[sweep]\ncommand = "jam"\n"system.seed" = [1, 2]\n' > badplan.toml
+set +e
+"$SHEARJAM" sweep badplan.toml --out bad --quiet 2> bad.txt
+rc=$?
+set -e
+[ $rc -eq 2 ] && grep -q "a jam sweep starts every point" bad.txt || fail "init previous in a jam sweep: exit $rc $(cat bad.txt)"
+
+# the analysis reads compressions beside shear runs: jamming.csv, fits.json "compression", the
+# crosses in Figs. 9, 17, 18, the report's table
+"$SHEARJAM" analyze d full cut r s --out an > an.txt 2>&1 || fail "analyze: $(cat an.txt)"
+[ -f an/fig_09_phi_J.png ] && [ -f an/fig_17_Z_J.png ] && [ -f an/fig_18_contact_types.png ] || fail "figures: $(ls an)"
+grep -q "Compression-driven jamming" an/report.md || fail "report lacks the compression table"
+$py - an <<'PY' || fail "compression analysis"
+import csv, json, sys
+rows = list(csv.DictReader(open(sys.argv[1] + "/jamming.csv")))
+assert len(rows) == 4, rows
+comp = {(e["N"], e["protocol"]): e for e in json.load(open(sys.argv[1] + "/fits.json"))["compression"]}
+assert set(comp) == {(128, "quasistatic"), (512, "quasistatic"), (64, "rate")}, comp.keys()
+two = comp[(512, "quasistatic")]  # the same compression twice (interrupted and not): sd 0
+assert two["runs"] == 2 and two["phi_J"]["sd"] == 0 and two["phi_J"]["err"] == 0
+assert comp[(128, "quasistatic")]["phi_J"]["err"] is None  # one run: no error claimed
+PY
 echo "jam: all checks passed"

@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "shearjam/analysis/compression.hpp"
+
 namespace shearjam {
 
 struct Measured {
@@ -36,6 +38,7 @@ struct StatePoint {
 
 struct Collection {
   std::vector<RunRecord> runs;
+  std::vector<JamRecord> jams; // compressions (`shearjam jam`), compression.hpp
   std::vector<std::string> warnings; // one line per skipped directory: path and why
 };
 
