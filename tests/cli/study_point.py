@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Helpers of test_studies.sh.
-pick STUDY: prints the run directory of the cheapest finished point (fewest particle-steps)
-  that starts from a random configuration (init.from empty), so it needs no other point.
+pick STUDY: prints the run directory of the cheapest finished point (fewest particle-steps,
+  or for compressions particle-FIRE-iterations) that starts from a random configuration
+  (init.from empty), so it needs no other point, and the command that re-runs it (run, jam).
 compare COMMITTED RERUN VERSION: exits 1 unless every observable and contact-angle array of the
   re-run equals the committed one exactly (same major.minor version: the minor version changes
   whenever the engine's numbers change, patch releases keep them) or, for another version,
@@ -20,18 +21,27 @@ def pick(study):
         s = json.load(open(f))
         if s["config"]["init"]["from"]:
             continue
-        cost = s["performance"]["steps"] * s["config"]["system"]["N"]
+        jam = "jamming" in s
+        work = s["jamming"]["iterations"] if jam else s["performance"]["steps"]
+        cost = work * s["config"]["system"]["N"]
         if best is None or cost < best[0]:
-            best = (cost, os.path.dirname(f))
+            best = (cost, os.path.dirname(f), "jam" if jam else "run")
     if best is None:
         sys.exit(1)
-    print(best[1])
+    print(best[1], best[2])
 
 
 def compare(committed, rerun, version):
     a, b = json.load(open(committed)), json.load(open(rerun))
     minor = lambda v: v.split(".")[:2]
     same = minor(a["version"]) == minor(version.split()[-1])
+    if "jamming" in a:  # a compression: the whole block, or phi_J within 0.02 across versions
+        x, y = a["jamming"], b.get("jamming", {})
+        bad = [k for k in x if x[k] != y.get(k)] if same else \
+            ([] if abs(x["phi_J"] - y.get("phi_J", 1e9)) < 0.02 else ["phi_J"])
+        print(f"{rerun}: jamming block {'bit for bit' if same else 'phi_J within 0.02'}: "
+              f"{'ok' if not bad else ', '.join(bad) + ' differ'}")
+        sys.exit(1 if bad else 0)
     bad = []
     for k, x in a["observables"].items():
         y = b["observables"].get(k)

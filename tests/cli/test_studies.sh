@@ -9,9 +9,9 @@ studies="$2"
 n=0
 for study in "$studies"/*/; do
   ls "$study"/plan*.toml > /dev/null 2>&1 || continue
-  point=$($py "$here/study_point.py" pick "$study") || fail "$study: no finished point to re-run"
+  read -r point command < <($py "$here/study_point.py" pick "$study") || fail "$study: no finished point to re-run"
   name=$(basename "$study")
-  "$SHEARJAM" run "$point/config.toml" --out "rerun-$name" --quiet > /dev/null 2> "err-$name.txt" \
+  "$SHEARJAM" "$command" "$point/config.toml" --out "rerun-$name" --quiet > /dev/null 2> "err-$name.txt" \
     || fail "$name: re-run of $point failed: $(cat "err-$name.txt")"
   $py "$here/study_point.py" compare "$point/summary.json" "rerun-$name/summary.json" "$("$SHEARJAM" --version)" \
     || fail "$name: re-run of $point disagrees with the committed summary"
