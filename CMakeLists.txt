@@ -48,6 +48,7 @@ add_library(shearjam_core
   src/forces.cpp
   src/trig.cpp
   src/integrator.cpp
+  src/sampler.cpp
   src/fire.cpp
   src/compression.cpp
   src/jam.cpp

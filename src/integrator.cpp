@@ -54,23 +54,24 @@ void Heun::check_crossed(std::int64_t n) const {
                n, strain_at(n));
 }
 
-void Heun::first_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample) {
+void Heun::first_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample,
+                       Sampler* sampler) {
   if (p.size() != mob_.inv_area.size())
     throw std::invalid_argument("Heun: particles differ from those it was built for");
   const double g = box_strain_at(n);
   box.gamma = lees_edwards_offset(g);
   nl.update(p, box, g);
-  compute_forces(p, box, nl, f_, tot_, sample != nullptr, sample ? &rec_ : nullptr);
+  compute_forces(p, box, nl, f_, tot_, sample != nullptr,
+                 sample && sampler ? sampler->records() : nullptr);
   check_crossed(n);
   overdamped_velocities(p, mob_, f_, rate_, vx1_.data(), vy1_.data(), w1_.data());
-  if (sample) {
-    measure(p, box, tot_, w1_.data(), rate_, strain_at(n), *sample);
-    measure_contacts(p, rec_, bins_, *sample, hist_);
-  }
+  if (sample && sampler) sampler->measure(p, box, tot_, w1_.data(), rate_, strain_at(n), *sample);
+  else if (sample) measure(p, box, tot_, w1_.data(), rate_, strain_at(n), *sample);
 }
 
-void Heun::sample_only(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample& sample) {
-  first_stage(p, box, nl, n, &sample);
+void Heun::sample_only(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample& sample,
+                       Sampler* sampler) {
+  first_stage(p, box, nl, n, &sample, sampler);
 }
 
 namespace {
@@ -112,9 +113,10 @@ SHEARJAM_MULTIVERSION std::size_t count_outside(std::size_t n, double L, const d
 
 } // namespace
 
-void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample) {
+void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample,
+                Sampler* sampler) {
   const std::size_t np = p.size();
-  first_stage(p, box, nl, n, sample);
+  first_stage(p, box, nl, n, sample, sampler);
   predict(np, dt_, p.x.data(), x0_.data(), vx1_.data());
   predict(np, dt_, p.y.data(), y0_.data(), vy1_.data());
   predict(np, dt_, p.theta.data(), th0_.data(), w1_.data());

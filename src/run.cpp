@@ -164,7 +164,7 @@ RunResult run(const Config& c, const RunOptions& opt) {
     st.wall_seconds = wall_before + elapsed();
     st.angles = angles.state();
     save_checkpoint(ckpt.string(), st);
-    write_timeseries((dir / "timeseries.h5").string(), samples, rate, &angles, &s.heun.angle_bins());
+    write_timeseries((dir / "timeseries.h5").string(), samples, rate, &angles, &s.sampler.angle_bins());
     last_ckpt = std::chrono::steady_clock::now();
   };
   if (!resuming) checkpoint(); // from here on --resume always has a starting point
@@ -190,7 +190,7 @@ RunResult run(const Config& c, const RunOptions& opt) {
     if (sample_due()) {
       samples.emplace_back();
       s.advance(&samples.back());
-      if (samples.back().strain > c.shear.discard) angles.add(s.heun.sample_histogram());
+      if (samples.back().strain > c.shear.discard) angles.add(s.sampler.histogram());
     } else {
       s.advance(nullptr);
     }
@@ -204,8 +204,8 @@ RunResult run(const Config& c, const RunOptions& opt) {
   // The final configuration is a sample point and a trajectory frame too when due.
   if (sample_due()) {
     samples.emplace_back();
-    s.heun.sample_only(s.particles, s.box, s.nlist, s.step, samples.back());
-    if (samples.back().strain > c.shear.discard) angles.add(s.heun.sample_histogram());
+    s.sample_now(samples.back());
+    if (samples.back().strain > c.shear.discard) angles.add(s.sampler.histogram());
   }
   if (frame_due()) traj.append(make_frame(s.particles, s.box, static_cast<std::uint64_t>(s.step), s.strain()));
   progress.finish(s.strain(), total_strain, s.step - step0);
@@ -216,7 +216,7 @@ RunResult run(const Config& c, const RunOptions& opt) {
   Performance perf{s.step, wall, s.nlist.builds(), 1};
   const double sample_every = static_cast<double>(every) * rate * dt;
   RunResult r;
-  r.summary = make_summary(c, samples, sample_every, perf, angles, s.heun.angle_bins());
+  r.summary = make_summary(c, samples, sample_every, perf, angles, s.sampler.angle_bins());
   write_gsd_snapshot((dir / "final.gsd").string(),
                      make_frame(s.particles, s.box, static_cast<std::uint64_t>(s.step), s.strain()));
   write_file_atomic((dir / "summary.json").string(), r.summary.dump(2) + "\n");

@@ -76,10 +76,9 @@ System::System(const Config& c, double skin)
       particles(make_bidisperse(static_cast<std::size_t>(c.system.N), c.system.alpha,
                                 c.system.radius_ratio)),
       nlist(skin > 0 ? skin : default_skin(c.system.alpha)),
-      heun(c.integrator.dt, c.shear.rate, particles) {
+      heun(c.integrator.dt, c.shear.rate, particles), sampler(c.system.alpha) {
   box.L = box_length_for(particles, c.system.phi);
   box.gamma = 0.0;
-  heun.enable_contact_analysis(c.system.alpha);
   check_box(c, nlist, particles, box.L);
   if (c.init.from.empty())
     place_random(particles, box, static_cast<std::uint64_t>(c.system.seed), kPlacementGap);
@@ -89,12 +88,11 @@ System::System(const Config& c, double skin)
 
 System::System(const Config& c, const RunState& s, double skin)
     : config(c), particles(s.particles), nlist(skin > 0 ? skin : default_skin(c.system.alpha)),
-      heun(c.integrator.dt, c.shear.rate, particles), step(s.step) {
+      heun(c.integrator.dt, c.shear.rate, particles), sampler(c.system.alpha), step(s.step) {
   if (particles.size() != static_cast<std::size_t>(c.system.N))
     throw CheckpointError("checkpoint: particle count differs from system.N");
   box.L = s.L;
   box.gamma = s.gamma;
-  heun.enable_contact_analysis(c.system.alpha);
   heun.set_box_strain_origin(s.box_strain_origin);
   nlist.restore(s.nlist);
 }
@@ -124,7 +122,7 @@ void System::advance_sampled(std::int64_t end, std::int64_t every, std::vector<S
   }
   if (end > 0 && end % every == 0) { // the final configuration is a sample point too
     out.emplace_back();
-    heun.sample_only(particles, box, nlist, step, out.back());
+    sample_now(out.back());
   }
 }
 

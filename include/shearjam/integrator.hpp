@@ -13,6 +13,7 @@
 #include "shearjam/neighbor_list.hpp"
 #include "shearjam/observables.hpp"
 #include "shearjam/particles.hpp"
+#include "shearjam/sampler.hpp"
 
 namespace shearjam {
 
@@ -52,12 +53,15 @@ public:
   // dt > 0 and rate (units of t0) for these particles, whose shapes stay fixed.
   Heun(double dt, double rate, const Particles& p);
 
-  // Advances from step n to n + 1. If sample is non-null it is filled with the observables of
-  // the configuration at step n (before the step). Throws BlowUp.
-  void step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample);
+  // Advances from step n to n + 1. If sample is non-null, the first stage (the configuration at
+  // step n, before the step) goes to the sampler, which fills it; without a sampler only the
+  // stress, energy and order parameters are measured, no contact statistics. Throws BlowUp.
+  void step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample,
+            Sampler* sampler = nullptr);
 
   // Evaluates observables of the current configuration (step n) without advancing.
-  void sample_only(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample& sample);
+  void sample_only(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample& sample,
+                   Sampler* sampler = nullptr);
 
   // Strain of this run after n steps (what the time series reports).
   double strain_at(std::int64_t n) const { return static_cast<double>(n) * rate_ * dt_; }
@@ -70,23 +74,15 @@ public:
   double dt() const { return dt_; }
   double rate() const { return rate_; }
   const ForceField& forces() const { return f_; }
-  // Contact statistics at every sample (contacts.hpp), binned for asphericity alpha.
-  void enable_contact_analysis(double alpha) { bins_ = AngleBins(alpha); }
-  const AngleBins& angle_bins() const { return bins_; }
-  // The contact-angle histogram and the contacts of the last sampled configuration.
-  const std::vector<double>& sample_histogram() const { return hist_; }
-  const std::vector<ContactRecord>& sample_contacts() const { return rec_; }
   const ForceTotals& totals() const { return tot_; }
 
 private:
-  void first_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample);
+  void first_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample,
+                   Sampler* sampler);
   void check_crossed(std::int64_t n) const;
 
   double dt_, rate_;
   double gamma0_ = 0.0;
-  AngleBins bins_{0.0};
-  std::vector<ContactRecord> rec_;
-  std::vector<double> hist_;
   Mobility mob_;
   ForceField f_;
   ForceTotals tot_;

@@ -28,6 +28,7 @@ struct System {
   Box box;
   NeighborList nlist;
   Heun heun;
+  Sampler sampler; // contact statistics of the sampled configurations, binned for system.alpha
   std::int64_t step = 0;
 
   // Builds the system and its starting configuration: random placement (seeded), or with
@@ -42,7 +43,9 @@ struct System {
   RunState state() const;
 
   double strain() const { return heun.strain_at(step); }
-  void advance(Sample* sample) { heun.step(particles, box, nlist, step++, sample); }
+  void advance(Sample* sample) { heun.step(particles, box, nlist, step++, sample, &sampler); }
+  // Samples the current configuration without advancing.
+  void sample_now(Sample& out) { heun.sample_only(particles, box, nlist, step, out, &sampler); }
 
   // Advances to step `end`, appending a Sample of every configuration whose step is a positive
   // multiple of `every` (including `end` itself). on_progress, if given, is called every 1024

@@ -199,17 +199,17 @@ TEST(ContactOrder, DirectionConventions) {
 TEST(ContactAngles, NormalisedAndHeadTailSymmetricInShear) {
   System s = testing_support::sheared(256, 1.0, 0.86, 1e-3, 2000);
   AngleHistogram acc, halves;
-  const AngleBins& bins = s.heun.angle_bins();
+  const AngleBins& bins = s.sampler.angle_bins();
   const std::size_t nb = bins.size();
   Sample smp;
   std::vector<double> h(4 * nb);
   for (int k = 0; k < 400; ++k) { // 400 samples, 125 steps (0.0025 strain) apart
     for (int q = 0; q < 124; ++q) s.advance(nullptr);
     s.advance(&smp);
-    acc.add(s.heun.sample_histogram());
+    acc.add(s.sampler.histogram());
     // the same contacts, the upper and the lower half of the surface kept apart
     std::fill(h.begin(), h.end(), 0.0);
-    const auto& rec = s.heun.sample_contacts();
+    const auto& rec = s.sampler.contacts();
     for (const auto& c : rec) {
       ContactEnd e[2];
       contact_ends(s.particles, c, e);

@@ -37,7 +37,7 @@ TEST_P(StressVsEnergy, AffineDerivative) {
   System s = testing_support::sheared(128, alpha, phi, 1e-3, 600, 0.31);
   ASSERT_GT(std::abs(s.box.gamma), 0.1);
   Sample smp;
-  s.heun.sample_only(s.particles, s.box, s.nlist, s.step, smp);
+  s.sample_now(smp);
 
   // Pair list with every pair within reach at its closest image (plus a margin so pairs that
   // come into contact under the deformation are kept).
