@@ -40,7 +40,7 @@ SHEARJAM_MULTIVERSION void overdamped_velocities(const Particles& p, const Mobil
   }
 }
 
-Heun::Heun(double dt, double rate, const Particles& p) : dt_(dt), rate_(rate), mob_(p) {
+Heun::Heun(double dt, const Flow& flow, const Particles& p) : dt_(dt), flow_(flow), mob_(p) {
   const std::size_t n = p.size();
   f_.resize(n);
   for (auto* v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_, &vx2_, &vy2_, &w2_}) v->assign(n, 0.0);
@@ -64,9 +64,10 @@ void Heun::first_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n,
   compute_forces(p, box, nl, f_, tot_, sample != nullptr,
                  sample && sampler ? sampler->records() : nullptr);
   check_crossed(n);
-  overdamped_velocities(p, mob_, f_, rate_, vx1_.data(), vy1_.data(), w1_.data());
-  if (sample && sampler) sampler->measure(p, box, tot_, w1_.data(), rate_, strain_at(n), *sample);
-  else if (sample) measure(p, box, tot_, w1_.data(), rate_, strain_at(n), *sample);
+  const double rate = rate_at(n);
+  overdamped_velocities(p, mob_, f_, rate, vx1_.data(), vy1_.data(), w1_.data());
+  if (sample && sampler) sampler->measure(p, box, tot_, w1_.data(), rate, strain_at(n), *sample);
+  else if (sample) measure(p, box, tot_, w1_.data(), rate, strain_at(n), *sample);
 }
 
 void Heun::sample_only(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample& sample,
@@ -125,7 +126,7 @@ void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample
   nl.update(p, box, g1);
   compute_forces(p, box, nl, f_, tot_, false);
   check_crossed(n);
-  overdamped_velocities(p, mob_, f_, rate_, vx2_.data(), vy2_.data(), w2_.data());
+  overdamped_velocities(p, mob_, f_, rate_at(n + 1), vx2_.data(), vy2_.data(), w2_.data());
   const double h = 0.5 * dt_, L = box.L;
   std::size_t nonfinite = correct(np, h, p.x.data(), x0_.data(), vx1_.data(), vx2_.data());
   nonfinite += correct(np, h, p.y.data(), y0_.data(), vy1_.data(), vy2_.data());

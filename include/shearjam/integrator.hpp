@@ -9,6 +9,7 @@
 
 #include "shearjam/box.hpp"
 #include "shearjam/contacts.hpp"
+#include "shearjam/flow.hpp"
 #include "shearjam/forces.hpp"
 #include "shearjam/neighbor_list.hpp"
 #include "shearjam/observables.hpp"
@@ -50,8 +51,10 @@ void overdamped_velocities(const Particles& p, const Mobility& m, const ForceFie
 
 class Heun {
 public:
-  // dt > 0 and rate (units of t0) for these particles, whose shapes stay fixed.
-  Heun(double dt, double rate, const Particles& p);
+  // dt > 0 and rate (units of t0) for these particles, whose shapes stay fixed: steady shear.
+  Heun(double dt, double rate, const Particles& p) : Heun(dt, Flow{SteadyShear{rate}}, p) {}
+  // Any flow (flow.hpp): the first stage of step n sees flow_rate(n), the second flow_rate(n+1).
+  Heun(double dt, const Flow& flow, const Particles& p);
 
   // Advances from step n to n + 1. If sample is non-null, the first stage (the configuration at
   // step n, before the step) goes to the sampler, which fills it; without a sampler only the
@@ -64,7 +67,9 @@ public:
                    Sampler* sampler = nullptr);
 
   // Strain of this run after n steps (what the time series reports).
-  double strain_at(std::int64_t n) const { return static_cast<double>(n) * rate_ * dt_; }
+  double strain_at(std::int64_t n) const { return flow_strain(flow_, n, dt_); }
+  // Host shear rate at step n.
+  double rate_at(std::int64_t n) const { return flow_rate(flow_, n, dt_); }
   // Total Lees-Edwards strain of the box after n steps: the run's strain plus the offset of a
   // configuration the run started from (0 for a random start). Sets box.gamma and the
   // neighbour-list bookkeeping.
@@ -72,7 +77,7 @@ public:
   void set_box_strain_origin(double gamma0) { gamma0_ = gamma0; }
   double box_strain_origin() const { return gamma0_; }
   double dt() const { return dt_; }
-  double rate() const { return rate_; }
+  const Flow& flow() const { return flow_; }
   const ForceField& forces() const { return f_; }
   const ForceTotals& totals() const { return tot_; }
 
@@ -81,7 +86,8 @@ private:
                    Sampler* sampler);
   void check_crossed(std::int64_t n) const;
 
-  double dt_, rate_;
+  double dt_;
+  Flow flow_;
   double gamma0_ = 0.0;
   Mobility mob_;
   ForceField f_;

@@ -128,3 +128,37 @@ TEST(LeesEdwards, OffsetResetChangesNothing) {
     }
   }
 }
+
+// Oscillatory shear (flow.hpp): dtheta/dt = -rate(t) f(theta) is solved by the same closed form
+// at the instantaneous strain gamma(t) = gamma0 sin(2 pi t / T), and the centre follows
+// x(t) = x0 + gamma(t) y0; after a whole cycle the rod is back where it started. gamma0 = 2,
+// T = 2000 t0: |rate| dt <= 1.3e-4 per step, Heun's error ~1e-8 per unit strain, so 2e-7 over
+// a cycle and a half (6 units of strain travelled) is ample for theta. For x, Heun is the
+// trapezoid rule on rate(t) y0: error (dt^2/12) |d rate/dt| y0 <= 3.3e-5 x 2.5e-5 x 22 = 2e-8
+// (L = 22 here). A rate taken at the wrong stage (a first-order scheme) would be off by ~1e-3.
+TEST_P(Isolated, OscillatoryShearFollowsTheClosedForm) {
+  const double alpha = GetParam();
+  System s(single(alpha));
+  const double dt = 0.02, T = 2000.0;
+  s.heun = Heun(dt, Flow{OscillatoryShear{2.0, T}}, s.particles);
+  const double e = sc_inertia_diff(0.5, alpha) / sc_inertia_sum(0.5, alpha);
+  const double th0 = s.particles.theta[0], x0 = s.particles.x[0], y0 = s.particles.y[0];
+  const long per_cycle = std::lround(T / dt);
+  double maxerr = 0.0, maxx = 0.0;
+  for (long k = 0; k < 3 * per_cycle / 2; ++k) {
+    s.advance(nullptr);
+    if (k % 250 == 0) {
+      maxerr = std::max(maxerr, std::abs(s.particles.theta[0] - closed_form(th0, e, s.strain())));
+      double dx = s.particles.x[0] - (x0 + s.strain() * y0), dy = s.particles.y[0] - y0;
+      s.box.minimum_image(dx, dy);
+      maxx = std::max(maxx, std::hypot(dx, dy));
+    }
+    if (k + 1 == per_cycle) {
+      EXPECT_NEAR(s.strain(), 0.0, 1e-12);
+      EXPECT_NEAR(s.particles.theta[0], th0, 2e-7);
+    }
+  }
+  EXPECT_LT(maxerr, 2e-7);
+  EXPECT_LT(maxx, 3e-8);
+  EXPECT_NEAR(s.heun.rate_at(0), 2.0 * 2 * M_PI / T, 1e-15);
+}
