@@ -1,0 +1,34 @@
+// The flows of flow.hpp: steady shear keeps the engine's strain expression bit for bit;
+// oscillatory shear is gamma0 sin(omega t) with rate its derivative, periodic in whole cycles
+// to round-off however many cycles have passed (the phase is reduced before the sine).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "shearjam/flow.hpp"
+
+using namespace shearjam;
+
+TEST(Flow, SteadyIsTheEnginesStrain) {
+  const Flow f = SteadyShear{3e-5};
+  for (std::int64_t n : {0LL, 1LL, 12345LL, 987654321LL}) {
+    EXPECT_EQ(flow_strain(f, n, 0.02), static_cast<double>(n) * 3e-5 * 0.02);
+    EXPECT_EQ(flow_rate(f, n, 0.02), 3e-5);
+  }
+}
+
+TEST(Flow, OscillatoryClosedFormAndPeriodicity) {
+  const double g0 = 0.3, T = 500.0, dt = 0.02, w = 2 * M_PI / T;
+  const Flow f = OscillatoryShear{g0, T};
+  for (std::int64_t n : {0LL, 1LL, 777LL, 12500LL, 20001LL}) {
+    const double t = static_cast<double>(n) * dt;
+    EXPECT_NEAR(flow_strain(f, n, dt), g0 * std::sin(w * t), 1e-15);
+    EXPECT_NEAR(flow_rate(f, n, dt), g0 * w * std::cos(w * t), 1e-17);
+  }
+  // rate = d gamma / dt: central difference over one step, error (dt^2/6) g0 w^3 = 4e-11
+  const std::int64_t n = 4321;
+  EXPECT_NEAR((flow_strain(f, n + 1, dt) - flow_strain(f, n - 1, dt)) / (2 * dt), flow_rate(f, n, dt), 1e-10);
+  // 10^6 cycles later the same phase (T / dt = 25000 steps per cycle) gives the same strain
+  const std::int64_t cycles = 1'000'000, per = 25'000;
+  EXPECT_NEAR(flow_strain(f, n + cycles * per, dt), flow_strain(f, n, dt), 1e-9);
+}
