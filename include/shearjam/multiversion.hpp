@@ -7,7 +7,7 @@
 // -DSHEARJAM_NO_MULTIVERSION.
 #if defined(__x86_64__) && defined(__GNUC__) && !defined(__clang__) && !defined(__SANITIZE_ADDRESS__) && \
     !defined(SHEARJAM_NO_MULTIVERSION)
-#define SHEARJAM_MULTIVERSION __attribute__((target_clones("default", "arch=x86-64-v3")))
+#define SHEARJAM_MULTIVERSION __attribute__((target_clones("default", "arch=x86-64-v3", "arch=x86-64-v4")))
 #else
 #define SHEARJAM_MULTIVERSION
 #endif
