@@ -38,6 +38,7 @@ find_package(fmt REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(ZLIB REQUIRED)
+find_package(OpenMP REQUIRED COMPONENTS CXX)
 
 configure_file(include/shearjam/version.hpp.in ${CMAKE_BINARY_DIR}/generated/shearjam/version.hpp @ONLY)
 
@@ -46,6 +47,8 @@ add_library(shearjam_core
   src/particles.cpp
   src/neighbor_list.cpp
   src/forces.cpp
+  src/forces_threaded.cpp
+  src/parallel.cpp
   src/trig.cpp
   src/integrator.cpp
   src/sampler.cpp
@@ -74,7 +77,7 @@ add_library(shearjam_core
 add_library(shearjam::core ALIAS shearjam_core)
 target_include_directories(shearjam_core PUBLIC include ${CMAKE_BINARY_DIR}/generated)
 target_link_libraries(shearjam_core
-  PUBLIC nlohmann_json::nlohmann_json
+  PUBLIC nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX
   PRIVATE shearjam_warnings tomlplusplus::tomlplusplus fmt::fmt hdf5::hdf5 ZLIB::ZLIB)
 
 # Analysis and pictures: depends only on the core library.

@@ -83,6 +83,10 @@ int main(int argc, char** argv) {
                 "continue the run in the output directory from its checkpoint (starts it if "
                 "there is none yet)");
   run->add_flag("--quiet", opt.quiet, "no progress output");
+  run->add_option("--threads", opt.threads,
+                  "threads of the step loop (0 = every core; default 1); the results are the "
+                  "same bits for any count")
+      ->check(CLI::Range(0, 1024));
   auto* jam = app.add_subcommand("jam", "jam a packing by compression (section [jam]: quasistatic FIRE or a rate)");
   std::string jam_config;
   std::vector<std::string> jam_sets;

@@ -6,6 +6,7 @@
 #include "shearjam/contact.hpp"
 #include "shearjam/multiversion.hpp"
 #include "shearjam/trig.hpp"
+#include "pair_blocks.hpp"
 
 namespace shearjam {
 namespace {
@@ -27,15 +28,14 @@ LoopView loop_view(const Particles& p, const Box& box, const NeighborList& nl, F
 }
 
 // Disks, forces only (the Heun predictor and every unsampled first stage: nearly all
-// evaluations). The flat pair list is processed in blocks of B pairs: one dependency-free loop
-// loads both particles of each pair, applies the minimum image and computes the force, which
-// the compiler vectorises (4 pairs per instruction in the x86-64-v3 clone, the loads of x[j]
+// evaluations). The flat pair list is processed in blocks: disk_block computes the forces of a
+// block in one dependency-free loop, which the compiler vectorises (the loads of x[j]
 // assembled lane by lane; IEEE arithmetic per lane, so the numbers are those of the scalar
-// code); a second loop scatters the forces to the two particles in pair order.
+// code); a second loop scatters them to the two particles in pair order.
 SHEARJAM_MULTIVERSION void disk_forces_blocked(const Particles& p, const Box& box,
                                                const NeighborList& nl, ForceField& f,
                                                ForceTotals& tot) {
-  constexpr std::size_t B = 64;
+  constexpr std::size_t B = detail::kPairBlock;
   alignas(64) double bgx[B], bgy[B];
   const std::int32_t* __restrict first = nl.first().data(), * __restrict nbr = nl.nbr().data();
   const double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict R = p.R.data();
@@ -45,20 +45,7 @@ SHEARJAM_MULTIVERSION void disk_forces_blocked(const Particles& p, const Box& bo
   for (std::size_t k0 = 0; k0 < np; k0 += B) {
     const std::size_t m = std::min(B, np - k0);
     const std::int32_t* __restrict I = first + k0, * __restrict J = nbr + k0;
-    std::int64_t coincident = 0;
-    for (std::size_t q = 0; q < m; ++q) {
-      const std::int32_t i = I[q], j = J[q];
-      double dx = x[i] - x[j], dy = y[i] - y[j];
-      Box::minimum_image(dx, dy, L, inv_L, gL);
-      const double r2 = dx * dx + dy * dy;
-      // as in disk_loop: branch-free, one division, coincident centres reported as a blow-up
-      const double inv = 1.0 / ((R[i] + R[j]) * std::max(std::sqrt(r2), 1e-300));
-      const double overlap = std::max(0.0, 1.0 - r2 * inv);
-      const double c = overlap * inv;
-      bgx[q] = c * dx;
-      bgy[q] = c * dy;
-      coincident += r2 == 0.0;
-    }
+    const std::int64_t coincident = detail::disk_block(m, I, J, x, y, R, L, inv_L, gL, bgx, bgy);
     for (std::size_t q = 0; q < m; ++q) {
       const double gx = bgx[q], gy = bgy[q];
       fx[I[q]] += gx;
@@ -66,16 +53,8 @@ SHEARJAM_MULTIVERSION void disk_forces_blocked(const Particles& p, const Box& bo
       fx[J[q]] -= gx;
       fy[J[q]] -= gy;
     }
-    if (coincident > 0) [[unlikely]] {
-      for (std::size_t q = 0; q < m; ++q) {
-        double dx = x[I[q]] - x[J[q]], dy = y[I[q]] - y[J[q]];
-        Box::minimum_image(dx, dy, L, inv_L, gL);
-        if (dx * dx + dy * dy == 0.0 && tot.crossed++ == 0) {
-          tot.crossed_i = I[q];
-          tot.crossed_j = J[q];
-        }
-      }
-    }
+    if (coincident > 0) [[unlikely]]
+      detail::locate_coincident(m, I, J, x, y, L, inv_L, gL, tot);
   }
 }
 
@@ -133,57 +112,6 @@ SHEARJAM_MULTIVERSION void disk_loop(const Particles& p, const Box& box, const N
   tot.by_type[0] = contacts;
 }
 
-// The vectorisable part of rod_forces_blocked for one block (inlined into each clone).
-__attribute__((always_inline)) inline void
-rod_block(int m, double L, double inv_L, double gL, double* __restrict bdx, double* __restrict bdy,
-          const double* __restrict buxi, const double* __restrict buyi,
-          const double* __restrict buxj, const double* __restrict buyj,
-          const double* __restrict bai, const double* __restrict baj, const double* __restrict bd,
-          double* __restrict bfx, double* __restrict bfy, double* __restrict bti,
-          double* __restrict btj, double* __restrict bflag) {
-  for (int q = 0; q < m; ++q) {
-    double dx = bdx[q], dy = bdy[q];
-    Box::minimum_image(dx, dy, L, inv_L, gL);
-    bdx[q] = dx;
-    bdy[q] = dy;
-    // spine_distance() written out with selects only (no branch, so the loop vectorises);
-    // the expressions are the same, so are the results.
-    const double uix = buxi[q], uiy = buyi[q], ujx = buxj[q], ujy = buyj[q];
-    const double ai = bai[q], aj = baj[q];
-    const double di = dx * uix + dy * uiy, dj = dx * ujx + dy * ujy, cc = uix * ujx + uiy * ujy;
-    const double xj = ujx * dy - ujy * dx, xi = uix * dy - uiy * dx, sn = ujx * uiy - ujy * uix;
-    const double tp = dj + ai * cc, tm = dj - ai * cc, pp = xj + ai * sn, pm = xj - ai * sn;
-    const double tpc = std::min(std::max(tp, -aj), aj), tmc = std::min(std::max(tm, -aj), aj);
-    const double rp = pp * pp + (tp - tpc) * (tp - tpc), rm = pm * pm + (tm - tmc) * (tm - tmc);
-    const double sp = aj * cc - di, sm = -aj * cc - di, qp = -aj * sn - xi, qm = aj * sn - xi;
-    const double spc = std::min(std::max(sp, -ai), ai), smc = std::min(std::max(sm, -ai), ai);
-    const double rq = qp * qp + (sp - spc) * (sp - spc), rn = qm * qm + (sm - smc) * (sm - smc);
-    double r2 = rm, gs = -ai, gt = tmc;
-    bool b = rp < r2;
-    r2 = b ? rp : r2, gs = b ? ai : gs, gt = b ? tpc : gt;
-    b = rn < r2;
-    r2 = b ? rn : r2, gs = b ? smc : gs, gt = b ? -aj : gt;
-    b = rq < r2;
-    r2 = b ? rq : r2, gs = b ? spc : gs, gt = b ? aj : gt;
-    const double dij = bd[q];
-    // 0/1 masks as doubles (comparisons feeding selects), so the whole body vectorises
-    const double crossed =
-        ((pp * pm < 0.0 ? 1.0 : 0.0) * (qp * qm < 0.0 ? 1.0 : 0.0)) + (r2 == 0.0 ? 1.0 : 0.0);
-    const double touch = r2 < dij * dij ? 1.0 : 0.0;
-    const double special = crossed + (std::abs(sn) <= kParallelTolerance ? 1.0 : 0.0);
-    const double r = std::sqrt(std::max(r2, 1e-300));
-    const double inv = 1.0 / (dij * r);
-    const double c = touch * ((1.0 - r2 * inv) * inv);
-    const double gx = c * (dx + gs * uix - gt * ujx);
-    const double gy = c * (dy + gs * uiy - gt * ujy);
-    bfx[q] = gx;
-    bfy[q] = gy;
-    bti[q] = gs * (uix * gy - uiy * gx);
-    btj[q] = -gt * (ujx * gy - ujy * gx);
-    bflag[q] = (touch + crossed > 0.0) ? (special > 0.0 ? 2.0 : 1.0) : 0.0;
-  }
-}
-
 // Rods, forces and torques only: the same blocking as disk_forces_blocked. The spine distance
 // (spine_distance, branch-free) and the force are evaluated for a whole block in one loop; a
 // pair with nearly parallel spines (the side-side midpoint rule) or crossed spines is redone
@@ -191,10 +119,9 @@ rod_block(int m, double L, double inv_L, double gL, double* __restrict bdx, doub
 SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles& p, const Box& box,
                                               const NeighborList& nl, ForceField& f,
                                               ForceTotals& tot) {
-  constexpr std::size_t B = 64;
-  alignas(64) double bdx[B], bdy[B], buxi[B], buyi[B], buxj[B], buyj[B], bai[B], baj[B], bd[B];
+  constexpr std::size_t B = detail::kPairBlock;
+  detail::RodScratch s;
   alignas(64) double bfx[B], bfy[B], bti[B], btj[B];
-  alignas(64) double bflag[B]; // 0: no contact, 1: contact, 2: redo with pair_force
   const std::int32_t* __restrict first = nl.first().data(), * __restrict nbr = nl.nbr().data();
   const double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict R = p.R.data(), * __restrict a = p.a.data();
   const double* __restrict ux = f.ux.data(), * __restrict uy = f.uy.data();
@@ -204,37 +131,23 @@ SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles& p, const Box& box
   for (std::size_t k0 = 0; k0 < np; k0 += B) {
     const std::size_t m = std::min(B, np - k0);
     const std::int32_t* __restrict I = first + k0, * __restrict J = nbr + k0;
-    for (std::size_t q = 0; q < m; ++q) {
-      const std::int32_t i = I[q], j = J[q];
-      bdx[q] = x[i] - x[j];
-      bdy[q] = y[i] - y[j];
-      buxi[q] = ux[i];
-      buyi[q] = uy[i];
-      buxj[q] = ux[j];
-      buyj[q] = uy[j];
-      bai[q] = a[i];
-      baj[q] = a[j];
-      bd[q] = R[i] + R[j];
-    }
-    rod_block(static_cast<int>(m), L, inv_L, gL, bdx, bdy, buxi, buyi, buxj, buyj, bai, baj, bd,
-              bfx, bfy, bti, btj, bflag);
+    detail::rod_load(m, I, J, x, y, ux, uy, a, R, s);
+    detail::rod_block(static_cast<int>(m), L, inv_L, gL, s.dx, s.dy, s.uxi, s.uyi, s.uxj, s.uyj,
+                      s.ai, s.aj, s.d, bfx, bfy, bti, btj, s.flag);
     for (std::size_t q = 0; q < m; ++q) {
       const std::int32_t i = I[q], j = J[q];
       double gx = bfx[q], gy = bfy[q], ti = bti[q], tj = btj[q];
-      if (bflag[q] == 2.0) [[unlikely]] {
-        const PairForce pf = pair_force({bdx[q], bdy[q]}, {buxi[q], buyi[q]}, bai[q], R[i],
-                                        {buxj[q], buyj[q]}, baj[q], R[j], false);
-        if (!pf.contact) continue;
-        if (pf.crossed) {
-          if (tot.crossed++ == 0) {
+      if (s.flag[q] == 2.0) [[unlikely]] {
+        bool crossed = false;
+        if (!detail::rod_redo(s, q, R[i], R[j], gx, gy, ti, tj, crossed)) {
+          if (crossed && tot.crossed++ == 0) {
             tot.crossed_i = i;
             tot.crossed_j = j;
           }
           continue;
         }
-        gx = pf.fx, gy = pf.fy, ti = pf.tau_i, tj = pf.tau_j;
       }
-      // no branch on bflag == 0: a pair out of contact adds exact zeros
+      // no branch on flag == 0: a pair out of contact adds exact zeros
       fx[i] += gx;
       fy[i] += gy;
       tau[i] += ti;
@@ -312,6 +225,11 @@ void spine_directions(const Particles& p, ForceField& f) {
 
 void compute_forces(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
                     ForceTotals& tot, bool want_totals, std::vector<ContactRecord>* contacts) {
+  if (!want_totals && f.threads > 1) {
+    if (contacts) contacts->clear();
+    compute_forces_threaded(p, box, nl, f, tot);
+    return;
+  }
   tot = ForceTotals{};
   if (contacts) contacts->clear();
   if (!want_totals) contacts = nullptr;

@@ -6,6 +6,7 @@
 
 #include "shearjam/drag.hpp"
 #include "shearjam/multiversion.hpp"
+#include "shearjam/parallel.hpp"
 
 namespace shearjam {
 
@@ -16,20 +17,22 @@ Mobility::Mobility(const Particles& p) : inv_area(p.size()), e(p.size()) {
   }
 }
 
-SHEARJAM_MULTIVERSION void overdamped_velocities(const Particles& p, const Mobility& m,
-                                                 const ForceField& f, double rate,
-                                                 double* __restrict vx, double* __restrict vy,
-                                                 double* __restrict w) {
+namespace {
+
+// overdamped_velocities for particles [b, e).
+SHEARJAM_MULTIVERSION void velocities_range(const Particles& p, const Mobility& m,
+                                            const ForceField& f, double rate, std::size_t b,
+                                            std::size_t e_, double* __restrict vx,
+                                            double* __restrict vy, double* __restrict w) {
   // Raw, non-aliasing pointers: through the vectors' members every store to vx could change
   // them, which keeps the loop from vectorising.
-  const std::size_t n = p.size();
   const double *__restrict y = p.y.data(), *__restrict I = p.I.data(),
                *__restrict inv_area = m.inv_area.data(), *__restrict e = m.e.data(),
                *__restrict fx = f.fx.data(), *__restrict fy = f.fy.data(),
                *__restrict tau = f.tau.data(), *__restrict ux = f.ux.data(),
                *__restrict uy = f.uy.data();
   const double disks = f.disks ? 0.0 : 1.0;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = b; i < e_; ++i) {
     const double inv_a = inv_area[i];
     vx[i] = rate * y[i] + fx[i] * inv_a;
     vy[i] = fy[i] * inv_a;
@@ -38,6 +41,15 @@ SHEARJAM_MULTIVERSION void overdamped_velocities(const Particles& p, const Mobil
     const double c2 = disks * (ux[i] * ux[i] - uy[i] * uy[i]);
     w[i] = -rate * drag_f_e(c2, e[i]) + tau[i] * inv_a / I[i];
   }
+}
+
+} // namespace
+
+void overdamped_velocities(const Particles& p, const Mobility& m, const ForceField& f,
+                           double rate, double* vx, double* vy, double* w, int threads) {
+  for_chunks(p.size(), threads, kParticleChunk, [&](std::size_t b, std::size_t e) {
+    velocities_range(p, m, f, rate, b, e, vx, vy, w);
+  });
 }
 
 Heun::Heun(double dt, const Flow& flow, const Particles& p) : dt_(dt), flow_(flow), mob_(p) {
@@ -65,7 +77,7 @@ void Heun::first_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n,
                  sample && sampler ? sampler->records() : nullptr);
   check_crossed(n);
   const double rate = rate_at(n);
-  overdamped_velocities(p, mob_, f_, rate, vx1_.data(), vy1_.data(), w1_.data());
+  overdamped_velocities(p, mob_, f_, rate, vx1_.data(), vy1_.data(), w1_.data(), threads_);
   if (sample && sampler) sampler->measure(p, box, tot_, w1_.data(), rate, strain_at(n), *sample);
   else if (sample) measure(p, box, tot_, w1_.data(), rate, strain_at(n), *sample);
 }
@@ -118,19 +130,29 @@ void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample
                 Sampler* sampler) {
   const std::size_t np = p.size();
   first_stage(p, box, nl, n, sample, sampler);
-  predict(np, dt_, p.x.data(), x0_.data(), vx1_.data());
-  predict(np, dt_, p.y.data(), y0_.data(), vy1_.data());
-  predict(np, dt_, p.theta.data(), th0_.data(), w1_.data());
+  for_chunks(np, threads_, kParticleChunk, [&](std::size_t b, std::size_t e) {
+    predict(e - b, dt_, p.x.data() + b, x0_.data() + b, vx1_.data() + b);
+    predict(e - b, dt_, p.y.data() + b, y0_.data() + b, vy1_.data() + b);
+    predict(e - b, dt_, p.theta.data() + b, th0_.data() + b, w1_.data() + b);
+  });
   const double g1 = box_strain_at(n + 1);
   box.gamma = lees_edwards_offset(g1);
   nl.update(p, box, g1);
   compute_forces(p, box, nl, f_, tot_, false);
   check_crossed(n);
-  overdamped_velocities(p, mob_, f_, rate_at(n + 1), vx2_.data(), vy2_.data(), w2_.data());
+  overdamped_velocities(p, mob_, f_, rate_at(n + 1), vx2_.data(), vy2_.data(), w2_.data(),
+                        threads_);
   const double h = 0.5 * dt_, L = box.L;
-  std::size_t nonfinite = correct(np, h, p.x.data(), x0_.data(), vx1_.data(), vx2_.data());
-  nonfinite += correct(np, h, p.y.data(), y0_.data(), vy1_.data(), vy2_.data());
-  nonfinite += correct(np, h, p.theta.data(), th0_.data(), w1_.data(), w2_.data());
+  const std::int64_t nonfinite =
+      count_chunks(np, threads_, kParticleChunk, [&](std::size_t b, std::size_t e) {
+        const std::size_t m = e - b;
+        std::size_t bad = correct(m, h, p.x.data() + b, x0_.data() + b, vx1_.data() + b,
+                                  vx2_.data() + b);
+        bad += correct(m, h, p.y.data() + b, y0_.data() + b, vy1_.data() + b, vy2_.data() + b);
+        bad += correct(m, h, p.theta.data() + b, th0_.data() + b, w1_.data() + b,
+                       w2_.data() + b);
+        return static_cast<std::int64_t>(bad);
+      });
   // wrap the (rare) particles that left the primary cell
   if (count_outside(np, L, p.x.data(), p.y.data()) > 0) {
     for (std::size_t i = 0; i < np; ++i) {

@@ -5,6 +5,7 @@
 
 #include "shearjam/geometry.hpp"
 #include "shearjam/multiversion.hpp"
+#include "shearjam/parallel.hpp"
 #include "shearjam/trig.hpp"
 
 namespace shearjam {
@@ -18,24 +19,38 @@ double NeighborList::list_range(const Particles& p) const {
   return 2.0 * amax + 2.0 * rmax + skin_;
 }
 
-SHEARJAM_MULTIVERSION bool NeighborList::valid(const Particles& p, double gamma_total) const {
-  const double dg = gamma_total - gamma_ref_;
+namespace {
+
+// How many particles of [b, e) moved by eps_i >= thresh since the build: a plain sum, which
+// vectorises (a max reduction does not without -ffinite-math-only).
+SHEARJAM_MULTIVERSION std::int64_t count_moved(std::size_t b, std::size_t e, double dg,
+                                               double thresh, const Particles& p,
+                                               const double* __restrict xr,
+                                               const double* __restrict yr,
+                                               const double* __restrict thr) {
   const double adg = std::abs(dg);
-  // Valid when 2 max_i eps_i + |dgamma| (dmax + skin) < skin, i.e. every eps_i below the
-  // threshold: counting the particles at or above it is a plain sum, which vectorises (a max
-  // reduction does not without -ffinite-math-only).
-  const double thresh = 0.5 * (skin_ - adg * (dmax_ + skin_));
-  if (!(thresh > 0.0)) return false;
-  const std::size_t n = p.size();
-  const double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict th = p.theta.data(), * __restrict a = p.a.data(), * __restrict xr = xr_.data(), * __restrict yr = yr_.data(), * __restrict thr = thr_.data();
+  const double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict th = p.theta.data(), * __restrict a = p.a.data();
   std::int64_t over = 0;
-  for (std::size_t i = 0; i < n; ++i) {
+  for (std::size_t i = b; i < e; ++i) {
     const double dx = x[i] - xr[i] - dg * yr[i];
     const double dy = y[i] - yr[i];
     const double eps = std::sqrt(dx * dx + dy * dy) + a[i] * (std::abs(th[i] - thr[i]) + adg);
     over += !(eps < thresh);
   }
-  return over == 0;
+  return over;
+}
+
+} // namespace
+
+bool NeighborList::valid(const Particles& p, double gamma_total) const {
+  const double dg = gamma_total - gamma_ref_;
+  // Valid when 2 max_i eps_i + |dgamma| (dmax + skin) < skin, i.e. every eps_i below the
+  // threshold.
+  const double thresh = 0.5 * (skin_ - std::abs(dg) * (dmax_ + skin_));
+  if (!(thresh > 0.0)) return false;
+  return count_chunks(p.size(), threads_, kParticleChunk, [&](std::size_t b, std::size_t e) {
+           return count_moved(b, e, dg, thresh, p, xr_.data(), yr_.data(), thr_.data());
+         }) == 0;
 }
 
 void NeighborList::on_wrap(std::size_t i, double ny, double nx, const Box& box,
@@ -48,10 +63,20 @@ void NeighborList::on_wrap(std::size_t i, double ny, double nx, const Box& box,
 }
 
 void NeighborList::fill_first() {
-  first_.resize(nbr_.size());
-  for (std::size_t i = 0; i + 1 < start_.size(); ++i)
+  const std::size_t n = start_.empty() ? 0 : start_.size() - 1, np = nbr_.size();
+  first_.resize(np);
+  for (std::size_t i = 0; i < n; ++i)
     std::fill(first_.begin() + start_[i], first_.begin() + start_[i + 1],
               static_cast<std::int32_t>(i));
+  // counting sort of the pairs by their second particle, stable in the pair index
+  in_start_.assign(n + 1, 0);
+  for (std::size_t k = 0; k < np; ++k) ++in_start_[static_cast<std::size_t>(nbr_[k]) + 1];
+  for (std::size_t i = 0; i < n; ++i) in_start_[i + 1] += in_start_[i];
+  in_fill_.assign(in_start_.begin(), in_start_.end() - (n > 0 ? 1 : 0));
+  in_pair_.resize(np);
+  for (std::size_t k = 0; k < np; ++k)
+    in_pair_[static_cast<std::size_t>(in_fill_[static_cast<std::size_t>(nbr_[k])]++)] =
+        static_cast<std::int32_t>(k);
 }
 
 void NeighborList::build(const Particles& p, const Box& box, double gamma_total) {

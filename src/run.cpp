@@ -1,5 +1,7 @@
 #include "shearjam/run.hpp"
 
+#include "shearjam/parallel.hpp"
+
 #include <chrono>
 #include <filesystem>
 #include <fmt/format.h>
@@ -152,6 +154,8 @@ RunResult run(const Config& c, const RunOptions& opt) {
     if (traj_every > 0) traj = GsdWriter::create(traj_path.string());
   }
   System& s = *sys;
+  const int threads = resolve_threads(opt.threads);
+  s.set_threads(threads);
   samples.reserve(static_cast<std::size_t>(total / every + 1));
 
   const auto t0 = std::chrono::steady_clock::now();
@@ -213,7 +217,7 @@ RunResult run(const Config& c, const RunOptions& opt) {
   traj.close();
 
   const double wall = wall_before + elapsed();
-  Performance perf{s.step, wall, s.nlist.builds(), 1};
+  Performance perf{s.step, wall, s.nlist.builds(), threads};
   const double sample_every = static_cast<double>(every) * rate * dt;
   RunResult r;
   r.summary = make_summary(c, samples, sample_every, perf, angles, s.sampler.angle_bins());

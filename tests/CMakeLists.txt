@@ -20,6 +20,7 @@ add_executable(shearjam_unit_tests
   unit/test_trig.cpp
   unit/test_fire.cpp
   unit/test_flow.cpp
+  unit/test_threads.cpp
 )
 target_include_directories(shearjam_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(shearjam_unit_tests PRIVATE

@@ -12,11 +12,25 @@
 
 namespace shearjam {
 
+// Totals of one evaluation.
+struct ForceTotals {
+  double virial[4] = {0, 0, 0, 0}; // sum over contacts of d_ij (x) F_ij, row-major xx,xy,yx,yy
+  double energy = 0.0;             // total elastic energy (k_e)
+  std::int64_t contacts = 0;       // contacting pairs
+  std::int64_t by_type[3] = {0, 0, 0}; // tip-tip, tip-side, side-side
+  std::int64_t crossed = 0;        // pairs whose spines intersect (blow-up)
+  std::int32_t crossed_i = -1, crossed_j = -1; // first crossing pair found
+};
+
 // Per-particle elastic force and torque (output of the pair loop), plus scratch.
 struct ForceField {
   std::vector<double> fx, fy, tau; // elastic force (k_e/2R_s) and torque (k_e) on each particle
   std::vector<double> ux, uy;      // spine directions cos(theta), sin(theta); unset for disks
   bool disks = false;              // all particles are disks (alpha = 0)
+  // Threads of the forces-only evaluations (> 1: forces_threaded.cpp, the same bits).
+  int threads = 1;
+  std::vector<double> pgx, pgy, pti, ptj; // per-pair force on i and torques (threaded scratch)
+  std::vector<ForceTotals> tally;         // per-task blow-up counts (threaded scratch)
   void resize(std::size_t n) {
     for (auto* v : {&fx, &fy, &tau, &ux, &uy}) v->assign(n, 0.0);
   }
@@ -31,15 +45,10 @@ struct ContactRecord {
   double s, t;               // closest points along the spines of i and j
 };
 
-// Totals of one evaluation.
-struct ForceTotals {
-  double virial[4] = {0, 0, 0, 0}; // sum over contacts of d_ij (x) F_ij, row-major xx,xy,yx,yy
-  double energy = 0.0;             // total elastic energy (k_e)
-  std::int64_t contacts = 0;       // contacting pairs
-  std::int64_t by_type[3] = {0, 0, 0}; // tip-tip, tip-side, side-side
-  std::int64_t crossed = 0;        // pairs whose spines intersect (blow-up)
-  std::int32_t crossed_i = -1, crossed_j = -1; // first crossing pair found
-};
+// The forces-only evaluation (want_totals = false) on f.threads threads; compute_forces calls
+// it when f.threads > 1. Same bits as the serial loop for every thread count.
+void compute_forces_threaded(const Particles& p, const Box& box, const NeighborList& nl,
+                             ForceField& f, ForceTotals& tot);
 
 // Fills f.ux, f.uy (and f.disks) from p.theta. Called by compute_forces.
 void spine_directions(const Particles& p, ForceField& f);

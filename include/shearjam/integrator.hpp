@@ -45,9 +45,10 @@ struct Mobility {
 };
 
 // Velocities of Eq. 18-19 from the elastic forces: v = rate y x + F/A_i,
-// omega = -rate f(theta) + tau/(I_i A_i) (k_d = 1). m must be Mobility(p).
+// omega = -rate f(theta) + tau/(I_i A_i) (k_d = 1). m must be Mobility(p). Per particle, so
+// the same bits on any number of threads.
 void overdamped_velocities(const Particles& p, const Mobility& m, const ForceField& f, double rate,
-                           double* vx, double* vy, double* w);
+                           double* vx, double* vy, double* w, int threads = 1);
 
 class Heun {
 public:
@@ -77,6 +78,12 @@ public:
   void set_box_strain_origin(double gamma0) { gamma0_ = gamma0; }
   double box_strain_origin() const { return gamma0_; }
   double dt() const { return dt_; }
+  // Threads of the step (>= 1; the results do not depend on it, parallel.hpp).
+  void set_threads(int t) {
+    threads_ = t < 1 ? 1 : t;
+    f_.threads = threads_;
+  }
+  int threads() const { return threads_; }
   const Flow& flow() const { return flow_; }
   const ForceField& forces() const { return f_; }
   const ForceTotals& totals() const { return tot_; }
@@ -89,6 +96,7 @@ private:
   double dt_;
   Flow flow_;
   double gamma0_ = 0.0;
+  int threads_ = 1;
   Mobility mob_;
   ForceField f_;
   ForceTotals tot_;

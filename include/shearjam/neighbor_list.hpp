@@ -46,8 +46,15 @@ public:
   // The same pairs as a flat list: pair k is (first()[k], nbr()[k]), in the CSR order.
   const std::vector<std::int32_t>& first() const { return first_; }
   std::size_t pairs() const { return nbr_.size(); }
+  // The transposed list: the pairs in which i is the second particle are
+  // in_pair()[in_start()[i] .. in_start()[i+1]), in increasing pair index. With it a particle's
+  // force can be summed in the pair order of the serial loop (the threaded kernels).
+  const std::vector<std::int32_t>& in_start() const { return in_start_; }
+  const std::vector<std::int32_t>& in_pair() const { return in_pair_; }
   std::uint64_t builds() const { return builds_; }
   double skin() const { return skin_; }
+  // Threads for valid() and build() (the list and every decision are the same for any count).
+  void set_threads(int t) { threads_ = t < 1 ? 1 : t; }
   // Largest centre-centre distance at which two particles can be listed.
   double list_range(const Particles& p) const;
   void invalidate() { built_ = false; }
@@ -76,9 +83,10 @@ public:
   }
 
 private:
-  void fill_first(); // first_ from start_
+  void fill_first(); // first_, in_start_, in_pair_ from start_ and nbr_
 
   double skin_;
+  int threads_ = 1;
   bool built_ = false;
   std::uint64_t builds_ = 0;
   double gamma_ref_ = 0.0;
@@ -86,6 +94,7 @@ private:
   std::vector<double> xr_, yr_, thr_; // reference state at build
   std::vector<std::int32_t> start_, nbr_;
   std::vector<std::int32_t> first_; // derived from start_ (not checkpointed)
+  std::vector<std::int32_t> in_start_, in_pair_, in_fill_; // derived (not checkpointed)
   // cell-list scratch (kept to avoid allocation on rebuild)
   std::vector<std::int32_t> cell_head_, cell_next_, cell_of_;
   std::vector<double> ux_, uy_;

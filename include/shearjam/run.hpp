@@ -22,6 +22,10 @@ struct RunOptions {
   bool force = false;  // replace a directory that holds another run
   bool resume = false; // continue from the directory's checkpoint (or start if there is none)
   bool quiet = false;  // no progress output
+  // Threads of the step loop: >= 1, or 0 for every core. Changes no result (parallel.hpp), so
+  // it is an option of the invocation, not a config key: a state point's config, summary
+  // observables and resume do not depend on the machine it ran on.
+  int threads = 1;
   // Polled every step; when it becomes non-zero the run checkpoints and throws Interrupted.
   const volatile std::sig_atomic_t* stop = nullptr;
 };

@@ -43,6 +43,11 @@ struct System {
   RunState state() const;
 
   double strain() const { return heun.strain_at(step); }
+  // Threads of the step loop (1 = serial; the results are the same bits for any count).
+  void set_threads(int t) {
+    heun.set_threads(t);
+    nlist.set_threads(t);
+  }
   void advance(Sample* sample) { heun.step(particles, box, nlist, step++, sample, &sampler); }
   // Samples the current configuration without advancing.
   void sample_now(Sample& out) { heun.sample_only(particles, box, nlist, step, out, &sampler); }

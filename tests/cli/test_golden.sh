@@ -5,13 +5,15 @@
 # (tests/golden/README.md says how and why the bits last changed).
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh" "$1"
 golden="$2"
+# Each run also on 3 threads: the threaded kernels must give the same bits.
 for c in rods disks; do
-  "$SHEARJAM" run "$golden/$c.toml" --out "$c" --quiet > /dev/null || fail "$c run"
-  $py - "$golden/$c.summary.json" "$c/summary.json" <<'PY' || fail "$c: summary differs from the golden file"
+for t in 1 3; do
+  "$SHEARJAM" run "$golden/$c.toml" --out "$c-$t" --threads $t --quiet > /dev/null || fail "$c run ($t threads)"
+  $py - "$golden/$c.summary.json" "$c-$t/summary.json" $t <<'PY' || fail "$c on $t threads: summary differs from the golden file"
 import json, sys
 a = json.load(open(sys.argv[1]))
 b = json.load(open(sys.argv[2]))
-b.pop("performance")
+assert b.pop("performance")["threads"] == int(sys.argv[3]), "performance.threads"
 minor = lambda v: v.split(".")[:2]
 assert minor(a.pop("version")) == minor(b.pop("version")), "engine version changed: update the golden files"
 bad = [k for k in sorted(set(a) | set(b)) if a.get(k) != b.get(k)]
@@ -23,5 +25,6 @@ for k in bad:
         print(f"{k} differs", file=sys.stderr)
 sys.exit(1 if bad else 0)
 PY
+done
 done
 echo "golden: all checks passed"

@@ -56,6 +56,19 @@ TEST_P(ForcePathVsAllPairs, ManySteps) {
         EXPECT_NEAR(g.fy[i], r.fy[i], 1e-10 * scale);
         EXPECT_NEAR(g.tau[i], r.tau[i], 1e-10 * scale);
       }
+      // The threaded forces-only path (two passes, forces_threaded.cpp): the same bits as the
+      // serial one for every thread count, hence also within the reference's tolerance.
+      for (int threads : {2, 3}) {
+        ForceField h;
+        h.resize(s.particles.size());
+        h.threads = threads;
+        ForceTotals ht;
+        compute_forces(s.particles, s.box, s.nlist, h, ht, false);
+        EXPECT_EQ(ht.crossed, 0);
+        EXPECT_EQ(h.fx, g.fx) << threads << " threads";
+        EXPECT_EQ(h.fy, g.fy) << threads << " threads";
+        EXPECT_EQ(h.tau, g.tau) << threads << " threads";
+      }
       double vscale = 0.0;
       for (double v : r.virial) vscale = std::max(vscale, std::abs(v));
       for (int c = 0; c < 4; ++c) EXPECT_NEAR(tot.virial[c], r.virial[c], 1e-10 * vscale);
@@ -95,12 +108,14 @@ TEST(ForcePaths, CrossedSpinesAreReportedByBoth) {
     const Box box{20.0, 0.0};
     NeighborList nl(0.3);
     nl.build(p, box, 0.0);
-    for (bool totals : {true, false}) {
+    for (int variant : {0, 1, 2}) { // sampled, forces-only, forces-only on 2 threads
+      const bool totals = variant == 0;
       ForceField f;
       f.resize(2);
+      f.threads = variant == 2 ? 2 : 1;
       ForceTotals tot;
       compute_forces(p, box, nl, f, tot, totals);
-      EXPECT_EQ(tot.crossed, 1) << "alpha " << alpha << " totals " << totals;
+      EXPECT_EQ(tot.crossed, 1) << "alpha " << alpha << " variant " << variant;
       EXPECT_EQ(tot.crossed_i, 0);
       EXPECT_EQ(tot.crossed_j, 1);
     }

@@ -1,0 +1,154 @@
+// Forces-only evaluation on several threads, bit-identical to the serial fused loops of
+// forces.cpp for every thread count. Two passes over fixed chunks:
+//  1. every listed pair k computes its force (and torques) into per-pair arrays, with the same
+//     block code as the serial loops (pair_blocks.hpp), so pair k has the same bits;
+//  2. every particle sums its pairs in increasing k, exactly the order in which the serial
+//     loop scatters them: first the pairs in which it is the second particle (the transposed
+//     list, all of lower index), subtracting, then its own, adding.
+// Neither pass shares a floating-point sum between chunks, so the split cannot change a bit.
+#include <algorithm>
+
+#include "pair_blocks.hpp"
+#include "shearjam/forces.hpp"
+#include "shearjam/multiversion.hpp"
+#include "shearjam/trig.hpp"
+
+namespace shearjam {
+namespace {
+
+constexpr std::size_t kPairChunk = 16 * detail::kPairBlock; // pairs per task of pass 1
+constexpr std::size_t kParticleTask = 256;                  // particles per task of pass 2
+
+struct PairInputs {
+  const std::int32_t *first, *nbr;
+  const double *x, *y, *R, *a, *ux, *uy;
+  double L, inv_L, gL;
+};
+
+SHEARJAM_MULTIVERSION void disk_pairs(std::size_t k0, std::size_t k1, const PairInputs& in,
+                                      double* gx, double* gy, ForceTotals& tally) {
+  for (std::size_t k = k0; k < k1; k += detail::kPairBlock) {
+    const std::size_t m = std::min(detail::kPairBlock, k1 - k);
+    const std::int32_t *I = in.first + k, *J = in.nbr + k;
+    if (detail::disk_block(m, I, J, in.x, in.y, in.R, in.L, in.inv_L, in.gL, gx + k, gy + k) >
+        0) [[unlikely]]
+      detail::locate_coincident(m, I, J, in.x, in.y, in.L, in.inv_L, in.gL, tally);
+  }
+}
+
+SHEARJAM_MULTIVERSION void rod_pairs(std::size_t k0, std::size_t k1, const PairInputs& in,
+                                     double* gx, double* gy, double* ti, double* tj,
+                                     ForceTotals& tally) {
+  detail::RodScratch s;
+  for (std::size_t k = k0; k < k1; k += detail::kPairBlock) {
+    const std::size_t m = std::min(detail::kPairBlock, k1 - k);
+    const std::int32_t *I = in.first + k, *J = in.nbr + k;
+    detail::rod_load(m, I, J, in.x, in.y, in.ux, in.uy, in.a, in.R, s);
+    detail::rod_block(static_cast<int>(m), in.L, in.inv_L, in.gL, s.dx, s.dy, s.uxi, s.uyi,
+                      s.uxj, s.uyj, s.ai, s.aj, s.d, gx + k, gy + k, ti + k, tj + k, s.flag);
+    for (std::size_t q = 0; q < m; ++q) {
+      if (s.flag[q] != 2.0) [[likely]]
+        continue;
+      double fx = 0.0, fy = 0.0, t1 = 0.0, t2 = 0.0;
+      bool crossed = false;
+      // a pair that adds nothing in the serial loop adds exact zeros here: the same sums
+      detail::rod_redo(s, q, in.R[I[q]], in.R[J[q]], fx, fy, t1, t2, crossed);
+      gx[k + q] = fx, gy[k + q] = fy, ti[k + q] = t1, tj[k + q] = t2;
+      if (crossed && tally.crossed++ == 0) {
+        tally.crossed_i = I[q];
+        tally.crossed_j = J[q];
+      }
+    }
+  }
+}
+
+// Pass 2 for particles [i0, i1). Starting from +0 and adding +-0 never gives -0, so skipping
+// a zero (the serial loop's `continue`) and adding it are the same.
+template <bool Rods>
+__attribute__((always_inline)) inline void
+gather(std::size_t i0, std::size_t i1, const NeighborList& nl, const double* __restrict gx,
+       const double* __restrict gy, const double* __restrict ti, const double* __restrict tj,
+       double* __restrict fx, double* __restrict fy, double* __restrict tau) {
+  const std::int32_t *start = nl.start().data(), *in_start = nl.in_start().data(),
+                     *in_pair = nl.in_pair().data();
+  for (std::size_t i = i0; i < i1; ++i) {
+    double sx = 0.0, sy = 0.0, st = 0.0;
+    for (std::int32_t q = in_start[i]; q < in_start[i + 1]; ++q) {
+      const std::int32_t k = in_pair[q];
+      sx -= gx[k];
+      sy -= gy[k];
+      if constexpr (Rods) st += tj[k];
+    }
+    for (std::int32_t k = start[i]; k < start[i + 1]; ++k) {
+      sx += gx[k];
+      sy += gy[k];
+      if constexpr (Rods) st += ti[k];
+    }
+    fx[i] = sx;
+    fy[i] = sy;
+    tau[i] = st;
+  }
+}
+
+SHEARJAM_MULTIVERSION void gather_disks(std::size_t i0, std::size_t i1, const NeighborList& nl,
+                                        ForceField& f) {
+  gather<false>(i0, i1, nl, f.pgx.data(), f.pgy.data(), nullptr, nullptr, f.fx.data(),
+                f.fy.data(), f.tau.data());
+}
+
+SHEARJAM_MULTIVERSION void gather_rods(std::size_t i0, std::size_t i1, const NeighborList& nl,
+                                       ForceField& f) {
+  gather<true>(i0, i1, nl, f.pgx.data(), f.pgy.data(), f.pti.data(), f.ptj.data(), f.fx.data(),
+               f.fy.data(), f.tau.data());
+}
+
+} // namespace
+
+void compute_forces_threaded(const Particles& p, const Box& box, const NeighborList& nl,
+                             ForceField& f, ForceTotals& tot) {
+  tot = ForceTotals{};
+  const std::size_t n = p.size(), np = nl.pairs();
+  std::size_t rods = 0;
+  for (std::size_t i = 0; i < n; ++i) rods += p.a[i] != 0.0;
+  f.disks = rods == 0;
+  // resize, not assign: no allocation once the arrays have reached the list's length
+  for (auto* v : {&f.pgx, &f.pgy, &f.pti, &f.ptj}) v->resize(np);
+  const std::size_t pair_tasks = (np + kPairChunk - 1) / kPairChunk;
+  const std::size_t particle_tasks = (n + kParticleTask - 1) / kParticleTask;
+  f.tally.assign(pair_tasks, ForceTotals{});
+  const PairInputs in{nl.first().data(), nl.nbr().data(), p.x.data(), p.y.data(),
+                      p.R.data(),        p.a.data(),     f.ux.data(), f.uy.data(),
+                      box.L,             1.0 / box.L,    box.gamma * box.L};
+  const bool disks = f.disks;
+#pragma omp parallel num_threads(f.threads)
+  {
+    if (!disks) {
+#pragma omp for schedule(static)
+      for (std::size_t c = 0; c < particle_tasks; ++c) {
+        const std::size_t i0 = c * kParticleTask, m = std::min(kParticleTask, n - i0);
+        sin_cos_array(p.theta.data() + i0, f.uy.data() + i0, f.ux.data() + i0, m);
+      }
+    }
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < pair_tasks; ++c) {
+      const std::size_t k0 = c * kPairChunk, k1 = std::min(np, k0 + kPairChunk);
+      if (disks) disk_pairs(k0, k1, in, f.pgx.data(), f.pgy.data(), f.tally[c]);
+      else
+        rod_pairs(k0, k1, in, f.pgx.data(), f.pgy.data(), f.pti.data(), f.ptj.data(), f.tally[c]);
+    }
+#pragma omp for schedule(static)
+    for (std::size_t c = 0; c < particle_tasks; ++c) {
+      const std::size_t i0 = c * kParticleTask, i1 = std::min(n, i0 + kParticleTask);
+      disks ? gather_disks(i0, i1, nl, f) : gather_rods(i0, i1, nl, f);
+    }
+  }
+  for (const ForceTotals& t : f.tally) { // the first crossing in pair order, as serially
+    if (t.crossed > 0 && tot.crossed == 0) {
+      tot.crossed_i = t.crossed_i;
+      tot.crossed_j = t.crossed_j;
+    }
+    tot.crossed += t.crossed;
+  }
+}
+
+} // namespace shearjam
