@@ -1,3 +1,8 @@
 find_package(benchmark REQUIRED)
 add_executable(shearjam_bench bench_steps.cpp bench_kernels.cpp)
 target_link_libraries(shearjam_bench PRIVATE shearjam::core shearjam_warnings benchmark::benchmark benchmark::benchmark_main)
+
+# Whole runs from pre-sheared states: the README's performance table (scripts/bench.sh).
+add_executable(shearjam_bench_runs bench_runs.cpp)
+target_compile_definitions(shearjam_bench_runs PRIVATE SHEARJAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(shearjam_bench_runs PRIVATE shearjam::core shearjam_warnings fmt::fmt)

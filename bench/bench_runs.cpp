@@ -1,0 +1,221 @@
+// Whole-run throughput: Heun steps per second of the step loop `shearjam run` executes
+// (System::advance), from pre-sheared steady-state configurations, over N x alpha x threads x
+// rate. Medians of repeats. Prints the README's performance table (markdown) and writes every
+// measurement as JSON.
+//
+// Starting configurations (never a random start):
+//  - alpha = 4, phi = 0.905: the committed study's final states at rate 1e-4 (studies/alpha4,
+//    N = 256 and 1024: steady state after strain 30+).
+//  - other shapes: sheared here from the random start (rate 1e-3 to strain 1, then 1e-4 to
+//    strain 0.2) and cached in the cache directory.
+//  - N > 1024: k x k periodic copies of the N = 1024 state (an exact Lees-Edwards tiling: copy
+//    (m, n) sits at (x + m L + n gamma L, y + n L) in the box of side k L with the same
+//    offset), with the particle order shuffled within each species, as in a run's own random
+//    start: the benchmark pays the memory traffic a real large run pays.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <filesystem>
+#include <fmt/format.h>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "shearjam/gsd.hpp"
+#include "shearjam/parallel.hpp"
+#include "shearjam/simulation.hpp"
+
+using namespace shearjam;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Shape {
+  const char* name;
+  double alpha, phi;
+  const char* study_n256;  // committed steady states (relative to the source tree), or null
+  const char* study_n1024;
+};
+
+const Shape kShapes[] = {
+    {"disks", 0.0, 0.84, nullptr, nullptr},
+    {"rods", 4.0, 0.905, "studies/alpha4/runs/phi=0.9050/rate=0.0001/seed=1/final.gsd",
+     "studies/alpha4/runs-n1024/phi=0.9050/rate=0.0001/seed=1/final.gsd"},
+    {"alpha0.01", 0.01, 0.85, nullptr, nullptr},
+    {"alpha1", 1.0, 0.88, nullptr, nullptr},
+};
+
+Config config_for(const Shape& s, long N, double rate, const std::string& from) {
+  Config c;
+  c.system.N = N;
+  c.system.alpha = s.alpha;
+  c.system.phi = s.phi;
+  c.shear.rate = rate;
+  c.init.from = from;
+  return c;
+}
+
+void save(const System& s, const std::string& path) {
+  write_gsd_snapshot(path, make_frame(s.particles, s.box, 0, 0.0));
+}
+
+// A steady state of N in {256, 1024}: the study's, else sheared here once and cached.
+std::string base_state(const Shape& s, long N, const fs::path& src, const fs::path& cache) {
+  const char* study = N == 256 ? s.study_n256 : s.study_n1024;
+  if (study && fs::exists(src / study)) return (src / study).string();
+  const fs::path f = cache / fmt::format("{}-N{}.gsd", s.name, N);
+  if (fs::exists(f)) return f.string();
+  std::fprintf(stderr, "bench: shearing %s N = %ld from its random start (cached in %s)\n",
+               s.name, N, f.c_str());
+  Config c = config_for(s, N, 1e-3, "");
+  System a(c);
+  for (std::int64_t k = 0, n = steps_for(1.0, 1e-3, c.integrator.dt); k < n; ++k) a.advance(nullptr);
+  save(a, f.string() + ".tmp");
+  System b(config_for(s, N, 1e-4, f.string() + ".tmp"));
+  for (std::int64_t k = 0, n = steps_for(0.2, 1e-4, c.integrator.dt); k < n; ++k) b.advance(nullptr);
+  save(b, f.string());
+  fs::remove(f.string() + ".tmp");
+  return f.string();
+}
+
+// k x k Lees-Edwards copies of a frame, each species shuffled (seeded: the same every time).
+std::string tiled(const std::string& base, int k, const fs::path& cache, const std::string& tag) {
+  const fs::path f = cache / fmt::format("{}-x{}.gsd", tag, k);
+  if (fs::exists(f)) return f.string();
+  const GsdFrame b = read_gsd_frame(base);
+  const std::size_t n0 = b.x.size(), half = n0 / 2;
+  GsdFrame t = b;
+  const Box big{b.L * k, b.gamma};
+  t.L = big.L;
+  const std::size_t n = n0 * static_cast<std::size_t>(k * k);
+  t.x.assign(n, 0.0), t.y.assign(n, 0.0), t.theta.assign(n, 0.0), t.type.assign(n, 0);
+  std::vector<std::size_t> slot_small(n / 2), slot_big(n / 2);
+  for (std::size_t i = 0; i < n / 2; ++i) slot_small[i] = i, slot_big[i] = n / 2 + i;
+  std::mt19937_64 rng(12345);
+  std::shuffle(slot_small.begin(), slot_small.end(), rng);
+  std::shuffle(slot_big.begin(), slot_big.end(), rng);
+  std::size_t ns = 0, nb = 0;
+  for (int m = 0; m < k; ++m)
+    for (int q = 0; q < k; ++q)
+      for (std::size_t i = 0; i < n0; ++i) {
+        const std::size_t j = i < half ? slot_small[ns++] : slot_big[nb++];
+        double x = b.x[i] + m * b.L + q * b.gamma * b.L, y = b.y[i] + q * b.L;
+        big.wrap(x, y);
+        t.x[j] = x, t.y[j] = y, t.theta[j] = b.theta[i], t.type[j] = b.type[i];
+      }
+  write_gsd_snapshot(f.string(), t);
+  return f.string();
+}
+
+double resident_bytes() {
+  std::ifstream statm("/proc/self/statm");
+  long pages = 0, resident = 0;
+  statm >> pages >> resident;
+  return static_cast<double>(resident) * static_cast<double>(sysconf(_SC_PAGESIZE));
+}
+
+struct Result {
+  double steps_per_s, ns_per_particle_step, pairs_per_particle, steps_per_rebuild, bytes_per_particle;
+};
+
+// Steps per second of System::advance: warm-up, then `repeats` timed stretches of at least
+// min_seconds; the median.
+Result measure(const Config& c, int threads, int repeats, double min_seconds) {
+  const double rss0 = resident_bytes();
+  System s(c);
+  s.set_threads(threads);
+  for (int k = 0; k < 200; ++k) s.advance(nullptr);
+  const double rss1 = resident_bytes();
+  std::vector<double> rates;
+  const auto builds0 = s.nlist.builds();
+  std::int64_t steps_total = 0;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    std::int64_t steps = 0;
+    double dt = 0.0;
+    do {
+      for (int k = 0; k < 16; ++k) s.advance(nullptr);
+      steps += 16;
+      dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    } while (dt < min_seconds);
+    rates.push_back(static_cast<double>(steps) / dt);
+    steps_total += steps;
+  }
+  std::sort(rates.begin(), rates.end());
+  const double med = rates[rates.size() / 2];
+  const double N = static_cast<double>(c.system.N);
+  const double rebuilds = static_cast<double>(s.nlist.builds() - builds0);
+  return {med, 1e9 / (med * N), static_cast<double>(s.nlist.pairs()) / N,
+          static_cast<double>(steps_total) / std::max(1.0, rebuilds), (rss1 - rss0) / N};
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  bool quick = false;
+  std::string json_out = "bench-runs.json";
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    if (a == "--quick") quick = true;
+    else if (a == "--json" && i + 1 < argc) json_out = argv[++i];
+    else {
+      std::fprintf(stderr, "usage: shearjam_bench_runs [--quick] [--json FILE]\n");
+      return 2;
+    }
+  }
+  const fs::path src = SHEARJAM_SOURCE_DIR, cache = "bench-cache";
+  fs::create_directories(cache);
+  const int repeats = quick ? 1 : 3, cores = resolve_threads(0);
+  const double min_s = quick ? 0.3 : 1.0;
+  const std::vector<long> sizes =
+      quick ? std::vector<long>{1024, 16384} : std::vector<long>{256, 1024, 4096, 16384, 65536, 262144};
+  struct Row {
+    const Shape* shape;
+    long N;
+    int threads;
+    double rate;
+  };
+  std::vector<Row> rows;
+  for (const Shape* s : {&kShapes[0], &kShapes[1]})
+    for (long N : sizes)
+      for (int t : {1, 2})
+        if (t <= cores || t == 1) rows.push_back({s, N, t, 1e-4});
+  for (const Shape& s : kShapes)
+    for (int t : {1, 2}) {
+      if (s.alpha == 0.0 || s.alpha == 4.0) rows.push_back({&s, 1024, t, 1e-6});
+      else rows.push_back({&s, 1024, t, 1e-4});
+    }
+  nlohmann::json out = nlohmann::json::array();
+  std::printf("| system | N | threads | rate | Heun steps/s | ns per particle-step | speed-up "
+              "| pairs/particle | steps/rebuild |\n|---|---|---|---|---|---|---|---|---|\n");
+  double serial = 0.0;
+  for (const Row& r : rows) {
+    const long base_n = r.N == 256 ? 256 : 1024;
+    std::string from = base_state(*r.shape, base_n, src, cache);
+    if (r.N > 1024) {
+      int k = 1;
+      while (1024L * k * k < r.N) ++k;
+      from = tiled(from, k, cache, fmt::format("{}-N1024", r.shape->name));
+    }
+    const Result m = measure(config_for(*r.shape, r.N, r.rate, from), r.threads, repeats, min_s);
+    if (r.threads == 1) serial = m.steps_per_s;
+    std::printf("| %s (alpha %g, phi %g) | %ld | %d | %g | %.0f | %.1f | %s | %.2f | %.0f |\n",
+                r.shape->name, r.shape->alpha, r.shape->phi, r.N, r.threads, r.rate,
+                m.steps_per_s, m.ns_per_particle_step,
+                r.threads == 1 ? "1" : fmt::format("{:.2f}", m.steps_per_s / serial).c_str(),
+                m.pairs_per_particle, m.steps_per_rebuild);
+    std::fflush(stdout);
+    out.push_back({{"system", r.shape->name}, {"alpha", r.shape->alpha}, {"phi", r.shape->phi},
+                   {"N", r.N}, {"threads", r.threads}, {"rate", r.rate},
+                   {"steps_per_second", m.steps_per_s},
+                   {"ns_per_particle_step", m.ns_per_particle_step},
+                   {"pairs_per_particle", m.pairs_per_particle},
+                   {"steps_per_rebuild", m.steps_per_rebuild},
+                   {"bytes_per_particle", m.bytes_per_particle}, {"repeats", repeats}});
+  }
+  std::ofstream(json_out) << out.dump(1) << "\n";
+  return 0;
+}
