@@ -46,13 +46,28 @@ SHEARJAM_MULTIVERSION void disk_forces_blocked(const Particles& p, const Box& bo
     const std::size_t m = std::min(B, np - k0);
     const std::int32_t* __restrict I = first + k0, * __restrict J = nbr + k0;
     const std::int64_t coincident = detail::disk_block(m, I, J, x, y, R, L, inv_L, gL, bgx, bgy);
+    // The first particle's sum is carried in registers while I[q] stays the same (pairs are
+    // grouped by it, and no other pair touches it meanwhile): the same additions in the same
+    // order as fx[I[q]] += gx, without a store-to-load chain through memory (6% of a step).
+    std::int32_t cur = I[0];
+    double sx = fx[cur], sy = fy[cur];
     for (std::size_t q = 0; q < m; ++q) {
       const double gx = bgx[q], gy = bgy[q];
-      fx[I[q]] += gx;
-      fy[I[q]] += gy;
+      const std::int32_t i = I[q];
+      if (i != cur) {
+        fx[cur] = sx;
+        fy[cur] = sy;
+        cur = i;
+        sx = fx[i];
+        sy = fy[i];
+      }
+      sx += gx;
+      sy += gy;
       fx[J[q]] -= gx;
       fy[J[q]] -= gy;
     }
+    fx[cur] = sx;
+    fy[cur] = sy;
     if (coincident > 0) [[unlikely]]
       detail::locate_coincident(m, I, J, x, y, L, inv_L, gL, tot);
   }
@@ -134,8 +149,16 @@ SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles& p, const Box& box
     detail::rod_load(m, I, J, x, y, ux, uy, a, R, s);
     detail::rod_block(static_cast<int>(m), L, inv_L, gL, s.dx, s.dy, s.uxi, s.uyi, s.uxj, s.uyj,
                       s.ai, s.aj, s.d, bfx, bfy, bti, btj, s.flag);
+    // the first particle's sums in registers, as in disk_forces_blocked
+    std::int32_t cur = I[0];
+    double sx = fx[cur], sy = fy[cur], st = tau[cur];
     for (std::size_t q = 0; q < m; ++q) {
       const std::int32_t i = I[q], j = J[q];
+      if (i != cur) {
+        fx[cur] = sx, fy[cur] = sy, tau[cur] = st;
+        cur = i;
+        sx = fx[i], sy = fy[i], st = tau[i];
+      }
       double gx = bfx[q], gy = bfy[q], ti = bti[q], tj = btj[q];
       if (s.flag[q] == 2.0) [[unlikely]] {
         bool crossed = false;
@@ -148,13 +171,14 @@ SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles& p, const Box& box
         }
       }
       // no branch on flag == 0: a pair out of contact adds exact zeros
-      fx[i] += gx;
-      fy[i] += gy;
-      tau[i] += ti;
+      sx += gx;
+      sy += gy;
+      st += ti;
       fx[j] -= gx;
       fy[j] -= gy;
       tau[j] += tj;
     }
+    fx[cur] = sx, fy[cur] = sy, tau[cur] = st;
   }
 }
 

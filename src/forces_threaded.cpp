@@ -16,7 +16,7 @@
 namespace shearjam {
 namespace {
 
-constexpr std::size_t kPairChunk = 16 * detail::kPairBlock; // pairs per task of pass 1
+constexpr std::size_t kPairChunk = 4 * detail::kPairBlock; // pairs per task of pass 1
 constexpr std::size_t kParticleTask = 256;                  // particles per task of pass 2
 
 struct PairInputs {

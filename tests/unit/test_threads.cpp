@@ -1,7 +1,7 @@
 // Threads change no bit: whole Heun runs on 1, 2 and 3 threads end in identical states
 // (positions, angles, list rebuilds) and identical samples. N = 5000 so that every threaded
 // loop really splits (per-particle loops chunk at kParticleChunk = 4096 particles, the pair
-// pass at 1024 pairs, the gather at 256 particles), with list rebuilds, sampled steps, particles
+// pass at 256 pairs, the gather at 256 particles), with list rebuilds, sampled steps, particles
 // wrapping through the Lees-Edwards boundary and a reset of the offset during the run.
 #include <gtest/gtest.h>
 
