@@ -59,6 +59,20 @@ void print_table(const nlohmann::json& s) {
     fmt::print("{:<18} {:>14} {:>12}{}\n", k, num(e["mean"]), num(e["err"]),
                e["converged"].get<bool>() ? "" : "  (error not converged: run longer)");
   }
+  if (s.contains("oscillatory")) {
+    const auto& w = s["oscillatory"];
+    for (const char* k : {"G_prime", "G_double_prime", "I3_over_I1"}) {
+      const auto& e = w[k];
+      fmt::print("{:<18} {:>14} {:>12}\n", k,
+                 e["mean"].is_number() ? fmt::format("{:.6g}", e["mean"].get<double>()) : "n/a",
+                 e["err"].is_number() ? fmt::format("{:.6g}", e["err"].get<double>()) : "n/a");
+    }
+    fmt::print("cycles {} (discarded {}), {} samples, {:.0f} steps/s\n",
+               s["cycles"]["total"].get<double>(), s["cycles"]["discard"].get<long>(),
+               s["cycles"]["samples"].get<long>(),
+               s["performance"]["steps_per_second"].get<double>());
+    return;
+  }
   fmt::print("strain {} (discarded {}), {} samples, {:.0f} steps/s\n",
              s["strain"]["total"].get<double>(), s["strain"]["discard"].get<double>(),
              s["strain"]["samples"].get<long>(),
@@ -173,10 +187,15 @@ int main(int argc, char** argv) {
     opt.stop = &g_stop;
     const auto result = shearjam::run(cfg, opt);
     if (result.already_finished) {
-      fmt::print("shearjam: the run in {} is already finished at strain {}; nothing to do "
-                 "(raise shear.strain to extend it)\n",
-                 opt.out_dir.empty() ? cfg.output.dir : opt.out_dir,
-                 result.summary["strain"]["total"].get<double>());
+      if (cfg.shear.oscillatory())
+        fmt::print("shearjam: the run in {} is already finished after {} cycles; nothing to do "
+                   "(raise shear.cycles to extend it)\n",
+                   opt.out_dir.empty() ? cfg.output.dir : opt.out_dir, cfg.shear.cycles);
+      else
+        fmt::print("shearjam: the run in {} is already finished at strain {}; nothing to do "
+                   "(raise shear.strain to extend it)\n",
+                   opt.out_dir.empty() ? cfg.output.dir : opt.out_dir,
+                   result.summary["strain"]["total"].get<double>());
       return 0;
     }
     print_table(result.summary);

@@ -90,6 +90,22 @@ const std::vector<Key>& schema() {
        }},
       {"system", "seed", Kind::Int,
        [](Config& c, const toml::node& n) { c.system.seed = get_int(n, "system.seed"); }},
+      {"shear", "protocol", Kind::String,
+       [](Config& c, const toml::node& n) { c.shear.protocol = get_string(n, "shear.protocol"); }},
+      {"shear", "amplitude", Kind::Float,
+       [](Config& c, const toml::node& n) { c.shear.amplitude = get_float(n, "shear.amplitude"); }},
+      {"shear", "period", Kind::Float,
+       [](Config& c, const toml::node& n) { c.shear.period = get_float(n, "shear.period"); }},
+      {"shear", "cycles", Kind::Int,
+       [](Config& c, const toml::node& n) { c.shear.cycles = get_int(n, "shear.cycles"); }},
+      {"shear", "discard_cycles", Kind::Int,
+       [](Config& c, const toml::node& n) {
+         c.shear.discard_cycles = get_int(n, "shear.discard_cycles");
+       }},
+      {"shear", "samples_per_cycle", Kind::Int,
+       [](Config& c, const toml::node& n) {
+         c.shear.samples_per_cycle = get_int(n, "shear.samples_per_cycle");
+       }},
       {"shear", "rate", Kind::Float,
        [](Config& c, const toml::node& n) { c.shear.rate = get_float(n, "shear.rate"); }},
       {"shear", "strain", Kind::Float,
@@ -285,6 +301,44 @@ void check_memory(const Config& c) {
            need / 1e9, have / 1e9, have / kBytesPerParticle));
 }
 
+// Oscillatory shear: whole periods of whole steps, sampled evenly (the harmonic analysis sums
+// over full cycles); the strain-based keys of steady shear are not used.
+void validate_oscillatory(const Config& c) {
+  const auto& sh = c.shear;
+  auto num = [](double v) { return fmt_double(v); };
+  if (!(sh.amplitude > 0.0 && sh.amplitude <= 10.0))
+    fail("shear.amplitude", num(sh.amplitude), "is out of range (allowed: 0 < amplitude <= 10)");
+  const double steps = sh.period / c.integrator.dt;
+  if (!(steps >= 8.0 && steps <= 1e12) || std::abs(steps - std::round(steps)) > 1e-9 * steps)
+    fail("shear.period", num(sh.period),
+         fmt::format("is out of range (allowed: a whole number >= 8 of steps integrator.dt = {}; "
+                     "period / dt = {:.10g})",
+                     num(c.integrator.dt), steps));
+  if (sh.cycles < 1 || static_cast<double>(sh.cycles) * steps > static_cast<double>(kMaxSteps))
+    fail("shear.cycles", std::to_string(sh.cycles),
+         fmt::format("is out of range (allowed: 1 <= cycles, cycles * period / dt <= {:.0e} steps)",
+                     static_cast<double>(kMaxSteps)));
+  if (sh.discard_cycles < 0 || sh.discard_cycles >= sh.cycles)
+    fail("shear.discard_cycles", std::to_string(sh.discard_cycles),
+         fmt::format("is out of range (allowed: 0 <= discard_cycles < cycles = {})", sh.cycles));
+  const auto per = static_cast<std::int64_t>(std::llround(steps));
+  if (sh.samples_per_cycle < 8 || per % sh.samples_per_cycle != 0)
+    fail("shear.samples_per_cycle", std::to_string(sh.samples_per_cycle),
+         fmt::format("is out of range (allowed: >= 8 and a divisor of the {} steps of a period)",
+                     per));
+  if (c.output.trajectory_every != 0.0)
+    fail("output.trajectory_every", num(c.output.trajectory_every),
+         "is not supported with shear.protocol = \"oscillatory\" (allowed: 0)");
+  const double samples = static_cast<double>(sh.cycles * sh.samples_per_cycle);
+  const double have =
+      static_cast<double>(::sysconf(_SC_PHYS_PAGES)) * static_cast<double>(::sysconf(_SC_PAGESIZE));
+  if (have > 0 && samples * kBytesPerSample > have)
+    fail("shear.cycles", std::to_string(sh.cycles),
+         fmt::format("keeps {:.3g} samples in memory, more than this machine has (allowed: "
+                     "cycles * samples_per_cycle <= {:.3g})",
+                     samples, have / kBytesPerSample));
+}
+
 void validate_jam(const JamConfig& j) {
   auto num = [](double v) { return fmt_double(v); };
   if (j.protocol != "quasistatic" && j.protocol != "rate")
@@ -350,6 +404,9 @@ void validate(const Config& c) {
   if (s.seed < 0)
     fail("system.seed", std::to_string(s.seed), "is out of range (allowed: seed >= 0)");
   const auto& sh = c.shear;
+  if (sh.protocol != "steady" && sh.protocol != "oscillatory")
+    fail("shear.protocol", nlohmann::json(sh.protocol).dump(),
+         "is not a protocol (allowed: \"steady\", \"oscillatory\")");
   if (!(sh.rate > 0.0)) fail("shear.rate", num(sh.rate), "is out of range (allowed: rate > 0)");
   if (!(sh.strain > 0.0))
     fail("shear.strain", num(sh.strain), "is out of range (allowed: strain > 0)");
@@ -359,6 +416,14 @@ void validate(const Config& c) {
   if (!(c.integrator.dt > 0.0))
     fail("integrator.dt", num(c.integrator.dt), "is out of range (allowed: dt > 0)");
   if (c.output.dir.empty()) fail("output.dir", "\"\"", "must not be empty");
+  if (!(c.output.checkpoint_every > 0.0))
+    fail("output.checkpoint_every", num(c.output.checkpoint_every),
+         "is out of range (allowed: checkpoint_every > 0 wall seconds)");
+  validate_jam(c.jam);
+  if (sh.oscillatory()) {
+    validate_oscillatory(c);
+    return;
+  }
   const double se = c.output.sample_every;
   if (!(se > 0.0 && se <= sh.strain))
     fail("output.sample_every", num(se),
@@ -370,10 +435,6 @@ void validate(const Config& c) {
                      num(step_strain)));
   check_step_count(c);
   check_memory(c);
-  if (!(c.output.checkpoint_every > 0.0))
-    fail("output.checkpoint_every", num(c.output.checkpoint_every),
-         "is out of range (allowed: checkpoint_every > 0 wall seconds)");
-  validate_jam(c.jam);
   const double te = c.output.trajectory_every;
   if (!(te == 0.0 || (te >= step_strain && te <= sh.strain)))
     fail("output.trajectory_every", num(te),
@@ -386,6 +447,7 @@ std::string first_difference(const Config& a, const Config& b) {
   nlohmann::json ja = to_json(a), jb = to_json(b);
   for (auto* j : {&ja, &jb}) {
     (*j)["shear"].erase("strain");
+    (*j)["shear"].erase("cycles"); // like strain: a run may be extended
     (*j)["output"].erase("dir");
     (*j)["output"].erase("checkpoint_every");
   }
@@ -397,7 +459,8 @@ std::string first_difference(const Config& a, const Config& b) {
 
 std::string to_toml(const Config& c) {
   return fmt::format("[system]\nN = {}\nalpha = {}\nphi = {}\nradius_ratio = {}\nseed = {}\n\n"
-                     "[shear]\nrate = {}\nstrain = {}\ndiscard = {}\n\n"
+                     "[shear]\nprotocol = {}\nrate = {}\nstrain = {}\ndiscard = {}\namplitude = {}\n"
+                     "period = {}\ncycles = {}\ndiscard_cycles = {}\nsamples_per_cycle = {}\n\n"
                      "[integrator]\ndt = {}\n\n"
                      "[output]\ndir = {}\nsample_every = {}\ncheckpoint_every = {}\n"
                      "trajectory_every = {}\n\n"
@@ -406,8 +469,11 @@ std::string to_toml(const Config& c) {
                      "energy_high = {}\nforce_tol = {}\nmax_iterations = {}\n"
                      "max_compressions = {}\nrate = {}\npressure = {}\n",
                      c.system.N, fmt_double(c.system.alpha), fmt_double(c.system.phi),
-                     fmt_double(c.system.radius_ratio), c.system.seed, fmt_double(c.shear.rate),
+                     fmt_double(c.system.radius_ratio), c.system.seed,
+                     nlohmann::json(c.shear.protocol).dump(), fmt_double(c.shear.rate),
                      fmt_double(c.shear.strain), fmt_double(c.shear.discard),
+                     fmt_double(c.shear.amplitude), fmt_double(c.shear.period), c.shear.cycles,
+                     c.shear.discard_cycles, c.shear.samples_per_cycle,
                      fmt_double(c.integrator.dt), nlohmann::json(c.output.dir).dump(),
                      fmt_double(c.output.sample_every), fmt_double(c.output.checkpoint_every),
                      fmt_double(c.output.trajectory_every), nlohmann::json(c.init.from).dump(),
@@ -426,7 +492,16 @@ nlohmann::json to_json(const Config& c) {
         {"phi", c.system.phi},
         {"radius_ratio", c.system.radius_ratio},
         {"seed", c.system.seed}}},
-      {"shear", {{"rate", c.shear.rate}, {"strain", c.shear.strain}, {"discard", c.shear.discard}}},
+      {"shear",
+       {{"protocol", c.shear.protocol},
+        {"rate", c.shear.rate},
+        {"strain", c.shear.strain},
+        {"discard", c.shear.discard},
+        {"amplitude", c.shear.amplitude},
+        {"period", c.shear.period},
+        {"cycles", c.shear.cycles},
+        {"discard_cycles", c.shear.discard_cycles},
+        {"samples_per_cycle", c.shear.samples_per_cycle}}},
       {"integrator", {{"dt", c.integrator.dt}}},
       {"output",
        {{"dir", c.output.dir},

@@ -52,7 +52,8 @@ void overdamped_velocities(const Particles& p, const Mobility& m, const ForceFie
   });
 }
 
-Heun::Heun(double dt, const Flow& flow, const Particles& p) : dt_(dt), flow_(flow), mob_(p) {
+Heun::Heun(double dt, const Flow& flow, const Particles& p)
+    : dt_(dt), flow_(flow), rate_scale_(flow_rate_scale(flow)), mob_(p) {
   const std::size_t n = p.size();
   f_.resize(n);
   for (auto* v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_, &vx2_, &vy2_, &w2_}) v->assign(n, 0.0);
@@ -78,8 +79,9 @@ void Heun::first_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n,
   check_crossed(n);
   const double rate = rate_at(n);
   overdamped_velocities(p, mob_, f_, rate, vx1_.data(), vy1_.data(), w1_.data(), threads_);
-  if (sample && sampler) sampler->measure(p, box, tot_, w1_.data(), rate, strain_at(n), *sample);
-  else if (sample) measure(p, box, tot_, w1_.data(), rate, strain_at(n), *sample);
+  if (sample && sampler)
+    sampler->measure(p, box, tot_, w1_.data(), rate, rate_scale_, strain_at(n), *sample);
+  else if (sample) measure(p, box, tot_, w1_.data(), rate, rate_scale_, strain_at(n), *sample);
 }
 
 void Heun::sample_only(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample& sample,

@@ -9,7 +9,7 @@
 namespace shearjam {
 
 void measure(const Particles& p, const Box& box, const ForceTotals& tot, const double* omega,
-             double rate, double strain, Sample& out) {
+             double rate, double rate_scale, double strain, Sample& out) {
   const std::size_t n = p.size();
   const double inv_area = 1.0 / (box.L * box.L);
   out.strain = strain;
@@ -37,7 +37,7 @@ void measure(const Particles& p, const Box& box, const ForceTotals& tot, const d
   out.contacts[2] = 2.0 * ss * inv_n;
   out.nematic_c = c2 * inv_n;
   out.nematic_s = s2 * inv_n;
-  out.rotation_rate = -wsum * inv_n / rate;
+  out.rotation_rate = -wsum * inv_n / rate_scale;
 }
 
 double contact_direction_deg(double c, double s, int m) {

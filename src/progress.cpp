@@ -38,16 +38,16 @@ void Progress::update(double strain, double total, long long steps, double press
   const double done = strain - start_;
   const double eta = done > 0 ? el * (total - strain) / done : -1.0;
   const auto line =
-      fmt::format("strain {:.4f} / {:.4f} ({:5.1f}%)  {:.0f} steps/s  ETA {}  p = {:.4e}", strain,
-                  total, 100.0 * strain / total, sps, hms(eta), pressure);
+      fmt::format("{} {:.4f} / {:.4f} ({:5.1f}%)  {:.0f} steps/s  ETA {}  p = {:.4e}",
+                  unit_, strain, total, 100.0 * strain / total, sps, hms(eta), pressure);
   emit(tty_ ? fmt::format("\r{}\x1b[K", line) : line + "\n");
 }
 
 void Progress::finish(double strain, double total, long long steps) {
   if (quiet_) return;
   const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count();
-  emit(fmt::format("{}done: strain {:.4f} / {:.4f}, {} steps in {:.1f} s ({:.0f} steps/s)\n",
-                   tty_ ? "\r\x1b[K" : "", strain, total, steps, el,
+  emit(fmt::format("{}done: {} {:.4f} / {:.4f}, {} steps in {:.1f} s ({:.0f} steps/s)\n",
+                   tty_ ? "\r\x1b[K" : "", unit_, strain, total, steps, el,
                    el > 0 ? static_cast<double>(steps) / el : 0.0));
 }
 

@@ -14,6 +14,8 @@
 #include "shearjam/dir_lock.hpp"
 #include "shearjam/gsd.hpp"
 #include "shearjam/progress.hpp"
+#include "shearjam/oscillatory.hpp"
+#include "shearjam/schedule.hpp"
 #include "shearjam/simulation.hpp"
 #include "shearjam/summary.hpp"
 #include "shearjam/timeseries.hpp"
@@ -64,11 +66,9 @@ RunResult run(const Config& c, const RunOptions& opt) {
   // One process per run directory: a second run, resume or extension refuses while one is live.
   std::optional<DirLock> lock;
   if (fs::is_directory(dir)) lock.emplace(dir, "run");
-  const double rate = c.shear.rate, dt = c.integrator.dt;
-  const std::int64_t total = steps_for(c.shear.strain, rate, dt);
-  const std::int64_t every = steps_for(c.output.sample_every, rate, dt);
-  const std::int64_t traj_every =
-      c.output.trajectory_every > 0 ? steps_for(c.output.trajectory_every, rate, dt) : 0;
+  const Schedule sch = schedule_for(c);
+  const double rate = sch.rate_scale, dt = c.integrator.dt;
+  const std::int64_t total = sch.total, every = sch.every, traj_every = sch.traj_every;
 
   // Everything is validated before anything on disk changes.
   std::optional<System> sys;
@@ -94,6 +94,11 @@ RunResult run(const Config& c, const RunOptions& opt) {
                                     "(only shear.strain may change; use another --out for a new run)",
                                     key, a[sec][name].dump(), b[sec][name].dump()));
     }
+    if (st.step > total && sch.oscillatory())
+      throw ConfigError(fmt::format("--resume: shear.cycles = {} is below the {} cycles the run "
+                                    "has reached (allowed: shear.cycles >= {})",
+                                    c.shear.cycles, st.step / sch.steps_per_cycle,
+                                    st.step / sch.steps_per_cycle));
     if (st.step > total)
       throw ConfigError(fmt::format("--resume: shear.strain = {} is below the strain {} the run "
                                     "has reached (allowed: shear.strain >= {})",
@@ -174,8 +179,10 @@ RunResult run(const Config& c, const RunOptions& opt) {
   if (!resuming) checkpoint(); // from here on --resume always has a starting point
 
   const double total_strain = static_cast<double>(total) * rate * dt;
+  const double total_progress = sch.progress(total, total_strain);
   const std::int64_t step0 = s.step;
-  Progress progress(stderr, opt.quiet, s.strain());
+  Progress progress(stderr, opt.quiet, sch.progress(s.step, s.strain()));
+  if (sch.oscillatory()) progress.set_unit("cycles");
   auto frame_due = [&] {
     return traj_every > 0 && s.step == static_cast<std::int64_t>(traj.state().frames) * traj_every;
   };
@@ -194,12 +201,13 @@ RunResult run(const Config& c, const RunOptions& opt) {
     if (sample_due()) {
       samples.emplace_back();
       s.advance(&samples.back());
-      if (samples.back().strain > c.shear.discard) angles.add(s.sampler.histogram());
+      if (sch.averaged(samples.size() - 1, samples.back().strain))
+        angles.add(s.sampler.histogram());
     } else {
       s.advance(nullptr);
     }
     if ((s.step & 255) == 0) {
-      progress.update(s.strain(), total_strain, s.step - step0,
+      progress.update(sch.progress(s.step, s.strain()), total_progress, s.step - step0,
                       samples.empty() ? 0.0 : mean_pressure(samples.back()));
       const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_ckpt).count();
       if (since >= c.output.checkpoint_every) checkpoint();
@@ -209,10 +217,11 @@ RunResult run(const Config& c, const RunOptions& opt) {
   if (sample_due()) {
     samples.emplace_back();
     s.sample_now(samples.back());
-    if (samples.back().strain > c.shear.discard) angles.add(s.sampler.histogram());
+    if (sch.averaged(samples.size() - 1, samples.back().strain))
+        angles.add(s.sampler.histogram());
   }
   if (frame_due()) traj.append(make_frame(s.particles, s.box, static_cast<std::uint64_t>(s.step), s.strain()));
-  progress.finish(s.strain(), total_strain, s.step - step0);
+  progress.finish(sch.progress(s.step, s.strain()), total_progress, s.step - step0);
   checkpoint();
   traj.close();
 
@@ -221,6 +230,7 @@ RunResult run(const Config& c, const RunOptions& opt) {
   const double sample_every = static_cast<double>(every) * rate * dt;
   RunResult r;
   r.summary = make_summary(c, samples, sample_every, perf, angles, s.sampler.angle_bins());
+  if (sch.oscillatory()) add_oscillatory_summary(c, sch, samples, r.summary);
   write_gsd_snapshot((dir / "final.gsd").string(),
                      make_frame(s.particles, s.box, static_cast<std::uint64_t>(s.step), s.strain()));
   write_file_atomic((dir / "summary.json").string(), r.summary.dump(2) + "\n");

@@ -3,8 +3,9 @@
 namespace shearjam {
 
 void Sampler::measure(const Particles& p, const Box& box, const ForceTotals& tot,
-                      const double* omega, double rate, double strain, Sample& out) {
-  shearjam::measure(p, box, tot, omega, rate, strain, out);
+                      const double* omega, double rate, double rate_scale, double strain,
+                      Sample& out) {
+  shearjam::measure(p, box, tot, omega, rate, rate_scale, strain, out);
   measure_contacts(p, rec_, bins_, out, hist_);
 }
 

@@ -1,4 +1,5 @@
 #include "shearjam/simulation.hpp"
+#include "shearjam/schedule.hpp"
 
 #include <cmath>
 #include <fmt/format.h>
@@ -76,7 +77,7 @@ System::System(const Config& c, double skin)
       particles(make_bidisperse(static_cast<std::size_t>(c.system.N), c.system.alpha,
                                 c.system.radius_ratio)),
       nlist(skin > 0 ? skin : default_skin(c.system.alpha)),
-      heun(c.integrator.dt, c.shear.rate, particles), sampler(c.system.alpha) {
+      heun(c.integrator.dt, flow_of(c), particles), sampler(c.system.alpha) {
   box.L = box_length_for(particles, c.system.phi);
   box.gamma = 0.0;
   check_box(c, nlist, particles, box.L);
@@ -88,7 +89,7 @@ System::System(const Config& c, double skin)
 
 System::System(const Config& c, const RunState& s, double skin)
     : config(c), particles(s.particles), nlist(skin > 0 ? skin : default_skin(c.system.alpha)),
-      heun(c.integrator.dt, c.shear.rate, particles), sampler(c.system.alpha), step(s.step) {
+      heun(c.integrator.dt, flow_of(c), particles), sampler(c.system.alpha), step(s.step) {
   if (particles.size() != static_cast<std::size_t>(c.system.N))
     throw CheckpointError("checkpoint: particle count differs from system.N");
   box.L = s.L;

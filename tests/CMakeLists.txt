@@ -33,6 +33,7 @@ gtest_discover_tests(shearjam_unit_tests DISCOVERY_TIMEOUT 60)
 add_executable(shearjam_physics_tests
   validation/test_isolated.cpp
   validation/test_dynamics.cpp
+  validation/test_oscillatory.cpp
 )
 target_include_directories(shearjam_physics_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(shearjam_physics_tests PRIVATE shearjam::core shearjam_warnings GTest::gtest_main)

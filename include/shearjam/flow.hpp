@@ -54,4 +54,12 @@ inline double flow_rate(const Flow& f, std::int64_t n, double dt) {
   return o.amplitude * (2.0 * std::numbers::pi / o.period) * cs;
 }
 
+// The flow's characteristic rate (1/t0): the rate of steady shear, amplitude * omega of
+// oscillatory shear. Rates reported per unit of rate (the rotation rate) use it.
+inline double flow_rate_scale(const Flow& f) {
+  if (const auto* s = std::get_if<SteadyShear>(&f)) return s->rate;
+  const auto& o = std::get<OscillatoryShear>(f);
+  return o.amplitude * (2.0 * std::numbers::pi / o.period);
+}
+
 } // namespace shearjam

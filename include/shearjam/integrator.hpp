@@ -95,6 +95,7 @@ private:
 
   double dt_;
   Flow flow_;
+  double rate_scale_; // normalises the sampled rotation rate (flow_rate_scale)
   double gamma0_ = 0.0;
   int threads_ = 1;
   Mobility mob_;

@@ -15,12 +15,15 @@ public:
   // steps of this process.
   void update(double strain, double total, long long steps_done, double pressure);
   void finish(double strain, double total, long long steps_done);
+  // What the progress counts ("strain" unless set; "cycles" for oscillatory shear).
+  void set_unit(const char* unit) { unit_ = unit; }
 
 private:
   void emit(const std::string& text);
   std::FILE* out_;
   bool quiet_, tty_, broken_ = false;
   double start_;
+  const char* unit_ = "strain";
   std::chrono::steady_clock::time_point t0_, last_;
 };
 

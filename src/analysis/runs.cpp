@@ -41,7 +41,12 @@ std::string read_summary(const fs::path& dir, RunRecord& r) {
       return fmt::format("summary.json has config.system.N = {} (allowed: an integer 1 to 2147483647)", sys["N"].dump());
     r.N = sys.at("N").get<long long>();
     r.seed = sys.value("seed", 0LL);
-    r.rate = j.at("config").at("shear").at("rate").get<double>();
+    const auto& shear = j.at("config").at("shear");
+    if (shear.value("protocol", std::string("steady")) != "steady")
+      return fmt::format("a run with shear.protocol = {} (G', G'' are in its summary.json), not "
+                         "part of the steady-shear analysis",
+                         shear["protocol"].dump());
+    r.rate = shear.at("rate").get<double>();
     if (j["config"].contains("integrator")) r.dt = j["config"]["integrator"].value("dt", 0.02);
     if (!(std::isfinite(r.rate) && r.rate > 0))
       return fmt::format("summary.json has config.shear.rate = {} (allowed: > 0)", r.rate);
