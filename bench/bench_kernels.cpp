@@ -55,4 +55,21 @@ BENCHMARK(BM_ForceEvalRods)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ForcesOnlyDisks)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 BENCHMARK(BM_ForcesOnlyRods)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 
+// The forces-only evaluation on T threads (second argument) at N (first): the threaded
+// two-pass kernels against the serial fused loop (T = 1).
+void BM_ForcesThreads(benchmark::State& state) {
+  const long N = state.range(0);
+  System s = bench::warmed_system(N, 4.0, 0.90, 2000);
+  ForceField f;
+  f.resize(s.particles.size());
+  f.threads = static_cast<int>(state.range(1));
+  ForceTotals tot;
+  for (auto _ : state) {
+    compute_forces(s.particles, s.box, s.nlist, f, tot, false);
+    benchmark::DoNotOptimize(f.fx.data());
+  }
+  state.SetItemsProcessed(state.iterations() * static_cast<long>(s.nlist.pairs()));
+}
+BENCHMARK(BM_ForcesThreads)->ArgsProduct({{1024, 16384}, {1, 2}})->Unit(benchmark::kMicrosecond)->MinTime(1.0);
+
 } // namespace

@@ -10,8 +10,9 @@
 //    strain 0.2) and cached in the cache directory.
 //  - N > 1024: k x k periodic copies of the N = 1024 state (an exact Lees-Edwards tiling: copy
 //    (m, n) sits at (x + m L + n gamma L, y + n L) in the box of side k L with the same
-//    offset), with the particle order shuffled within each species, as in a run's own random
-//    start: the benchmark pays the memory traffic a real large run pays.
+//    offset), numbered as a run's own random start of that size would be: shuffled within
+//    each species below kRowOrderMin, along rows above (order_by_rows), so the benchmark pays
+//    the memory traffic a real run pays.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -25,6 +26,7 @@
 #include <vector>
 
 #include "shearjam/gsd.hpp"
+#include "shearjam/init.hpp"
 #include "shearjam/parallel.hpp"
 #include "shearjam/simulation.hpp"
 
@@ -82,8 +84,9 @@ std::string base_state(const Shape& s, long N, const fs::path& src, const fs::pa
 }
 
 // k x k Lees-Edwards copies of a frame, each species shuffled (seeded: the same every time).
-std::string tiled(const std::string& base, int k, const fs::path& cache, const std::string& tag) {
-  const fs::path f = cache / fmt::format("{}-x{}.gsd", tag, k);
+std::string tiled(const std::string& base, int k, const fs::path& cache, const std::string& tag,
+                  const Shape& shape) {
+  const fs::path f = cache / fmt::format("{}-x{}-v2.gsd", tag, k);
   if (fs::exists(f)) return f.string();
   const GsdFrame b = read_gsd_frame(base);
   const std::size_t n0 = b.x.size(), half = n0 / 2;
@@ -106,6 +109,12 @@ std::string tiled(const std::string& base, int k, const fs::path& cache, const s
         big.wrap(x, y);
         t.x[j] = x, t.y[j] = y, t.theta[j] = b.theta[i], t.type[j] = b.type[i];
       }
+  if (static_cast<std::int64_t>(n) >= kRowOrderMin) {
+    Particles p = make_bidisperse(n, shape.alpha, 1.4);
+    p.x = t.x, p.y = t.y, p.theta = t.theta;
+    order_by_rows(p, NeighborList(default_skin(shape.alpha)).list_range(p));
+    t.x = p.x, t.y = p.y, t.theta = p.theta;
+  }
   write_gsd_snapshot(f.string(), t);
   return f.string();
 }
@@ -198,7 +207,7 @@ int main(int argc, char** argv) {
     if (r.N > 1024) {
       int k = 1;
       while (1024L * k * k < r.N) ++k;
-      from = tiled(from, k, cache, fmt::format("{}-N1024", r.shape->name));
+      from = tiled(from, k, cache, fmt::format("{}-N1024", r.shape->name), *r.shape);
     }
     const Result m = measure(config_for(*r.shape, r.N, r.rate, from), r.threads, repeats, min_s);
     if (r.threads == 1) serial = m.steps_per_s;

@@ -249,7 +249,7 @@ void spine_directions(const Particles& p, ForceField& f) {
 
 void compute_forces(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
                     ForceTotals& tot, bool want_totals, std::vector<ContactRecord>* contacts) {
-  if (!want_totals && f.threads > 1) {
+  if (!want_totals && f.threads > 1 && p.size() >= f.parallel_min) {
     if (contacts) contacts->clear();
     compute_forces_threaded(p, box, nl, f, tot);
     return;

@@ -2,22 +2,25 @@
 // forces.cpp for every thread count. Two passes over fixed chunks:
 //  1. every listed pair k computes its force (and torques) into per-pair arrays, with the same
 //     block code as the serial loops (pair_blocks.hpp), so pair k has the same bits;
-//  2. every particle sums its pairs in increasing k, exactly the order in which the serial
-//     loop scatters them: first the pairs in which it is the second particle (the transposed
-//     list, all of lower index), subtracting, then its own, adding.
+//  2. every chunk of particles sums its pairs in increasing k, exactly the order in which the
+//     serial loop scatters them to each particle: first the pairs whose second particle is in
+//     the chunk (the transposed list, all of lower index than a particle's own), subtracting,
+//     then the chunk's own pairs, adding.
 // Neither pass shares a floating-point sum between chunks, so the split cannot change a bit.
 #include <algorithm>
 
 #include "pair_blocks.hpp"
 #include "shearjam/forces.hpp"
 #include "shearjam/multiversion.hpp"
+#include "shearjam/parallel.hpp"
 #include "shearjam/trig.hpp"
 
 namespace shearjam {
 namespace {
 
-constexpr std::size_t kPairChunk = 4 * detail::kPairBlock; // pairs per task of pass 1
-constexpr std::size_t kParticleTask = 256;                  // particles per task of pass 2
+constexpr std::size_t kParticleTask = NeighborList::kChunk; // particles per task
+static_assert(kParticleTask == kParticleChunk, "the force passes and the per-particle loops "
+                                               "must cut the particles alike (same thread)");
 
 struct PairInputs {
   const std::int32_t *first, *nbr;
@@ -62,48 +65,49 @@ SHEARJAM_MULTIVERSION void rod_pairs(std::size_t k0, std::size_t k1, const PairI
   }
 }
 
-// Pass 2 for particles [i0, i1). Starting from +0 and adding +-0 never gives -0, so skipping
-// a zero (the serial loop's `continue`) and adding it are the same.
+// Pass 2 for chunk c of particles [i0, i1): first every pair whose second particle is in the
+// chunk, in increasing pair index (subtracting), then the chunk's own pairs, in order (adding).
+// Each particle thus receives its contributions in the serial loop's order: all the pairs in
+// which it is second have a lower index than its own. A flat loop over pairs, not over
+// particles, so there is no inner loop of varying length. Starting from +0 and adding +-0 never
+// gives -0, so skipping a zero (the serial loop's `continue`) and adding it are the same.
 template <bool Rods>
 __attribute__((always_inline)) inline void
-gather(std::size_t i0, std::size_t i1, const NeighborList& nl, const double* __restrict gx,
-       const double* __restrict gy, const double* __restrict ti, const double* __restrict tj,
-       double* __restrict fx, double* __restrict fy, double* __restrict tau) {
-  const std::int32_t *start = nl.start().data(), *in_start = nl.in_start().data(),
+gather(std::size_t c, std::size_t i0, std::size_t i1, const NeighborList& nl,
+       const double* __restrict gx, const double* __restrict gy, const double* __restrict ti,
+       const double* __restrict tj, double* __restrict fx, double* __restrict fy,
+       double* __restrict tau) {
+  const std::int32_t *start = nl.start().data(), *first = nl.first().data(),
+                     *nbr = nl.nbr().data(), *in_start = nl.in_start().data(),
                      *in_pair = nl.in_pair().data();
-  for (std::size_t i = i0; i < i1; ++i) {
-    double sx = 0.0, sy = 0.0, st = 0.0;
-    for (std::int32_t q = in_start[i]; q < in_start[i + 1]; ++q) {
-      const std::int32_t k = in_pair[q];
-      sx -= gx[k];
-      sy -= gy[k];
-      if constexpr (Rods) st += tj[k];
-    }
-    for (std::int32_t k = start[i]; k < start[i + 1]; ++k) {
-      sx += gx[k];
-      sy += gy[k];
-      if constexpr (Rods) st += ti[k];
-    }
-    fx[i] = sx;
-    fy[i] = sy;
-    tau[i] = st;
+  for (std::size_t i = i0; i < i1; ++i) fx[i] = 0.0, fy[i] = 0.0, tau[i] = 0.0;
+  for (std::int32_t q = in_start[c]; q < in_start[c + 1]; ++q) {
+    const std::int32_t k = in_pair[q], j = nbr[k];
+    fx[j] -= gx[k];
+    fy[j] -= gy[k];
+    if constexpr (Rods) tau[j] += tj[k];
+  }
+  for (std::int32_t k = start[i0]; k < start[i1]; ++k) {
+    const std::int32_t i = first[k];
+    fx[i] += gx[k];
+    fy[i] += gy[k];
+    if constexpr (Rods) tau[i] += ti[k];
   }
 }
 
-SHEARJAM_MULTIVERSION void gather_disks(std::size_t i0, std::size_t i1, const NeighborList& nl,
-                                        ForceField& f) {
-  gather<false>(i0, i1, nl, f.pgx.data(), f.pgy.data(), nullptr, nullptr, f.fx.data(),
+SHEARJAM_MULTIVERSION void gather_disks(std::size_t c, std::size_t i0, std::size_t i1,
+                                        const NeighborList& nl, ForceField& f) {
+  gather<false>(c, i0, i1, nl, f.pgx.data(), f.pgy.data(), nullptr, nullptr, f.fx.data(),
                 f.fy.data(), f.tau.data());
 }
 
-SHEARJAM_MULTIVERSION void gather_rods(std::size_t i0, std::size_t i1, const NeighborList& nl,
-                                       ForceField& f) {
-  gather<true>(i0, i1, nl, f.pgx.data(), f.pgy.data(), f.pti.data(), f.ptj.data(), f.fx.data(),
-               f.fy.data(), f.tau.data());
+SHEARJAM_MULTIVERSION void gather_rods(std::size_t c, std::size_t i0, std::size_t i1,
+                                       const NeighborList& nl, ForceField& f) {
+  gather<true>(c, i0, i1, nl, f.pgx.data(), f.pgy.data(), f.pti.data(), f.ptj.data(),
+               f.fx.data(), f.fy.data(), f.tau.data());
 }
 
 } // namespace
-
 void compute_forces_threaded(const Particles& p, const Box& box, const NeighborList& nl,
                              ForceField& f, ForceTotals& tot) {
   tot = ForceTotals{};
@@ -113,9 +117,9 @@ void compute_forces_threaded(const Particles& p, const Box& box, const NeighborL
   f.disks = rods == 0;
   // resize, not assign: no allocation once the arrays have reached the list's length
   for (auto* v : {&f.pgx, &f.pgy, &f.pti, &f.ptj}) v->resize(np);
-  const std::size_t pair_tasks = (np + kPairChunk - 1) / kPairChunk;
   const std::size_t particle_tasks = (n + kParticleTask - 1) / kParticleTask;
-  f.tally.assign(pair_tasks, ForceTotals{});
+  f.tally.assign(particle_tasks, ForceTotals{});
+  const std::int32_t* start = nl.start().data();
   const PairInputs in{nl.first().data(), nl.nbr().data(), p.x.data(), p.y.data(),
                       p.R.data(),        p.a.data(),     f.ux.data(), f.uy.data(),
                       box.L,             1.0 / box.L,    box.gamma * box.L};
@@ -124,22 +128,28 @@ void compute_forces_threaded(const Particles& p, const Box& box, const NeighborL
   {
     if (!disks) {
 #pragma omp for schedule(static)
-      for (std::size_t c = 0; c < particle_tasks; ++c) {
-        const std::size_t i0 = c * kParticleTask, m = std::min(kParticleTask, n - i0);
+      for (std::size_t q = 0; q < particle_tasks; ++q) {
+        const std::size_t i0 = chunk_at(q, particle_tasks) * kParticleTask,
+                          m = std::min(kParticleTask, n - i0);
         sin_cos_array(p.theta.data() + i0, f.uy.data() + i0, f.ux.data() + i0, m);
       }
     }
 #pragma omp for schedule(static)
-    for (std::size_t c = 0; c < pair_tasks; ++c) {
-      const std::size_t k0 = c * kPairChunk, k1 = std::min(np, k0 + kPairChunk);
+    for (std::size_t q = 0; q < particle_tasks; ++q) {
+      // the pairs of chunk c's particles (CSR): chunk c of the gather below runs on the same
+      // thread (same static schedule), so the gather reads mostly its own results
+      const std::size_t c = chunk_at(q, particle_tasks);
+      const std::size_t i0 = c * kParticleTask, i1 = std::min(n, i0 + kParticleTask);
+      const auto k0 = static_cast<std::size_t>(start[i0]), k1 = static_cast<std::size_t>(start[i1]);
       if (disks) disk_pairs(k0, k1, in, f.pgx.data(), f.pgy.data(), f.tally[c]);
       else
         rod_pairs(k0, k1, in, f.pgx.data(), f.pgy.data(), f.pti.data(), f.ptj.data(), f.tally[c]);
     }
 #pragma omp for schedule(static)
-    for (std::size_t c = 0; c < particle_tasks; ++c) {
+    for (std::size_t q = 0; q < particle_tasks; ++q) {
+      const std::size_t c = chunk_at(q, particle_tasks);
       const std::size_t i0 = c * kParticleTask, i1 = std::min(n, i0 + kParticleTask);
-      disks ? gather_disks(i0, i1, nl, f) : gather_rods(i0, i1, nl, f);
+      disks ? gather_disks(c, i0, i1, nl, f) : gather_rods(c, i0, i1, nl, f);
     }
   }
   for (const ForceTotals& t : f.tally) { // the first crossing in pair order, as serially

@@ -91,4 +91,30 @@ void place_random(Particles& p, const Box& box, std::uint64_t seed, double min_g
   }
 }
 
+void order_by_rows(Particles& p, double row_height) {
+  const std::size_t n = p.size();
+  std::vector<std::size_t> idx;
+  std::vector<double> x(n), y(n), th(n);
+  for (std::size_t b = 0; b < n;) {
+    std::size_t e = b + 1;
+    while (e < n && p.R[e] == p.R[b] && p.a[e] == p.a[b]) ++e;
+    idx.resize(e - b);
+    for (std::size_t k = 0; k < idx.size(); ++k) idx[k] = b + k;
+    auto row = [&](std::size_t i) { return std::floor(p.y[i] / row_height); };
+    std::stable_sort(idx.begin(), idx.end(), [&](std::size_t i, std::size_t j) {
+      const double ri = row(i), rj = row(j);
+      return ri < rj || (ri == rj && p.x[i] < p.x[j]);
+    });
+    for (std::size_t k = 0; k < idx.size(); ++k) {
+      x[b + k] = p.x[idx[k]];
+      y[b + k] = p.y[idx[k]];
+      th[b + k] = p.theta[idx[k]];
+    }
+    b = e;
+  }
+  p.x = std::move(x);
+  p.y = std::move(y);
+  p.theta = std::move(th);
+}
+
 } // namespace shearjam

@@ -47,7 +47,7 @@ SHEARJAM_MULTIVERSION void velocities_range(const Particles& p, const Mobility& 
 
 void overdamped_velocities(const Particles& p, const Mobility& m, const ForceField& f,
                            double rate, double* vx, double* vy, double* w, int threads) {
-  for_chunks(p.size(), threads, kParticleChunk, [&](std::size_t b, std::size_t e) {
+  for_chunks(p.size(), threads, [&](std::size_t b, std::size_t e) {
     velocities_range(p, m, f, rate, b, e, vx, vy, w);
   });
 }
@@ -132,7 +132,7 @@ void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample
                 Sampler* sampler) {
   const std::size_t np = p.size();
   first_stage(p, box, nl, n, sample, sampler);
-  for_chunks(np, threads_, kParticleChunk, [&](std::size_t b, std::size_t e) {
+  for_chunks(np, threads_, [&](std::size_t b, std::size_t e) {
     predict(e - b, dt_, p.x.data() + b, x0_.data() + b, vx1_.data() + b);
     predict(e - b, dt_, p.y.data() + b, y0_.data() + b, vy1_.data() + b);
     predict(e - b, dt_, p.theta.data() + b, th0_.data() + b, w1_.data() + b);
@@ -146,7 +146,7 @@ void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample
                         threads_);
   const double h = 0.5 * dt_, L = box.L;
   const std::int64_t nonfinite =
-      count_chunks(np, threads_, kParticleChunk, [&](std::size_t b, std::size_t e) {
+      count_chunks(np, threads_, [&](std::size_t b, std::size_t e) {
         const std::size_t m = e - b;
         std::size_t bad = correct(m, h, p.x.data() + b, x0_.data() + b, vx1_.data() + b,
                                   vx2_.data() + b);

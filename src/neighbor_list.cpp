@@ -48,7 +48,7 @@ bool NeighborList::valid(const Particles& p, double gamma_total) const {
   // threshold.
   const double thresh = 0.5 * (skin_ - std::abs(dg) * (dmax_ + skin_));
   if (!(thresh > 0.0)) return false;
-  return count_chunks(p.size(), threads_, kParticleChunk, [&](std::size_t b, std::size_t e) {
+  return count_chunks(p.size(), threads_, [&](std::size_t b, std::size_t e) {
            return count_moved(b, e, dg, thresh, p, xr_.data(), yr_.data(), thr_.data());
          }) == 0;
 }
@@ -68,14 +68,15 @@ void NeighborList::fill_first() {
   for (std::size_t i = 0; i < n; ++i)
     std::fill(first_.begin() + start_[i], first_.begin() + start_[i + 1],
               static_cast<std::int32_t>(i));
-  // counting sort of the pairs by their second particle, stable in the pair index
-  in_start_.assign(n + 1, 0);
-  for (std::size_t k = 0; k < np; ++k) ++in_start_[static_cast<std::size_t>(nbr_[k]) + 1];
-  for (std::size_t i = 0; i < n; ++i) in_start_[i + 1] += in_start_[i];
-  in_fill_.assign(in_start_.begin(), in_start_.end() - (n > 0 ? 1 : 0));
+  // counting sort of the pairs by the chunk of their second particle, stable in the pair index
+  const std::size_t nc = (n + kChunk - 1) / kChunk;
+  in_start_.assign(nc + 1, 0);
+  for (std::size_t k = 0; k < np; ++k) ++in_start_[static_cast<std::size_t>(nbr_[k]) / kChunk + 1];
+  for (std::size_t c = 0; c < nc; ++c) in_start_[c + 1] += in_start_[c];
+  in_fill_.assign(in_start_.begin(), in_start_.end() - (nc > 0 ? 1 : 0));
   in_pair_.resize(np);
   for (std::size_t k = 0; k < np; ++k)
-    in_pair_[static_cast<std::size_t>(in_fill_[static_cast<std::size_t>(nbr_[k])]++)] =
+    in_pair_[static_cast<std::size_t>(in_fill_[static_cast<std::size_t>(nbr_[k]) / kChunk]++)] =
         static_cast<std::int32_t>(k);
 }
 

@@ -81,9 +81,10 @@ System::System(const Config& c, double skin)
   box.L = box_length_for(particles, c.system.phi);
   box.gamma = 0.0;
   check_box(c, nlist, particles, box.L);
-  if (c.init.from.empty())
+  if (c.init.from.empty()) {
     place_random(particles, box, static_cast<std::uint64_t>(c.system.seed), kPlacementGap);
-  else
+    if (c.system.N >= kRowOrderMin) order_by_rows(particles, nlist.list_range(particles));
+  } else
     init_from_file(c, particles, box, heun);
 }
 

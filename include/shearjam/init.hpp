@@ -30,4 +30,14 @@ class PlacementError : public std::runtime_error {
 void place_random(Particles& p, const Box& box, std::uint64_t seed, double min_gap,
                   std::int64_t max_tries = 1'000'000);
 
+// Random starts of at least this many particles are numbered along rows (order_by_rows): their
+// arrays no longer fit in a core's cache, and neighbours should sit near each other in memory.
+inline constexpr std::int64_t kRowOrderMin = 8192;
+
+// Renumbers the particles of each species (runs of equal shape) in the order of rows of height
+// row_height in y, and of x within a row, by permuting positions and angles only (particles of
+// a species are interchangeable). The shear moves particles along x, so this order keeps
+// neighbours close in memory for long: a particle leaves its row only by non-affine motion.
+void order_by_rows(Particles& p, double row_height);
+
 } // namespace shearjam

@@ -46,9 +46,11 @@ public:
   // The same pairs as a flat list: pair k is (first()[k], nbr()[k]), in the CSR order.
   const std::vector<std::int32_t>& first() const { return first_; }
   std::size_t pairs() const { return nbr_.size(); }
-  // The transposed list: the pairs in which i is the second particle are
-  // in_pair()[in_start()[i] .. in_start()[i+1]), in increasing pair index. With it a particle's
-  // force can be summed in the pair order of the serial loop (the threaded kernels).
+  // The transposed list by chunks of kChunk particles: the pairs whose second particle lies in
+  // chunk c = [c kChunk, (c+1) kChunk) are in_pair()[in_start()[c] .. in_start()[c+1]), in
+  // increasing pair index. With it each chunk's forces can be summed in the pair order of the
+  // serial loop, chunk by chunk on any thread (the threaded kernels).
+  static constexpr std::size_t kChunk = 256;
   const std::vector<std::int32_t>& in_start() const { return in_start_; }
   const std::vector<std::int32_t>& in_pair() const { return in_pair_; }
   std::uint64_t builds() const { return builds_; }

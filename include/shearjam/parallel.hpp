@@ -14,30 +14,48 @@ namespace shearjam {
 // Threads to use for a request: t >= 1 as given, 0 = every core this process may use.
 int resolve_threads(int requested);
 
-// Particles per chunk of the per-particle loops: below this one thread does the whole loop
-// (a team costs about a microsecond to wake; a loop over 4096 particles costs a few).
-inline constexpr std::size_t kParticleChunk = 4096;
+// Particles per chunk of the per-particle loops and of the force passes.
+inline constexpr std::size_t kParticleChunk = 256;
+// Below this many particles the per-particle loops stay on one thread (waking a team costs a
+// few microseconds on this machine; a loop over 4096 particles about as much).
+inline constexpr std::size_t kParallelMin = 4096;
 
-// Calls fn(begin, end) on consecutive chunks of [0, n) of `chunk` elements, on `threads`
-// threads (one call over the whole range when threads <= 1 or there is one chunk).
-template <class F> void for_chunks(std::size_t n, int threads, std::size_t chunk, F&& fn) {
-  const std::size_t nc = chunk == 0 ? 1 : (n + chunk - 1) / chunk;
-  if (threads <= 1 || nc <= 1) {
+// Which chunk the q-th task is: the two halves of the particle index range interleaved
+// (0, h, 1, h+1, ...; h = ceil(nc/2)). A bidisperse system keeps its small particles in the
+// first half and its big ones in the second, each numbered along rows for large N
+// (order_by_rows), so a contiguous block of tasks - what a static schedule gives a thread -
+// is one region of space with both species. Threads then exchange only their boundaries:
+// data written by one core and read by another costs ~0.2 us per cache line on this machine.
+inline std::size_t chunk_at(std::size_t q, std::size_t nc) {
+  const std::size_t h = (nc + 1) / 2;
+  return q % 2 == 0 ? q / 2 : h + q / 2;
+}
+
+// Calls fn(begin, end) on the chunks of [0, n) of kParticleChunk elements, on `threads`
+// threads (one call over the whole range when threads <= 1 or n < kParallelMin).
+template <class F> void for_chunks(std::size_t n, int threads, F&& fn) {
+  if (threads <= 1 || n < kParallelMin) {
     fn(std::size_t{0}, n);
     return;
   }
+  const std::size_t nc = (n + kParticleChunk - 1) / kParticleChunk;
 #pragma omp parallel for num_threads(threads) schedule(static)
-  for (std::size_t c = 0; c < nc; ++c) fn(c * chunk, std::min(n, (c + 1) * chunk));
+  for (std::size_t q = 0; q < nc; ++q) {
+    const std::size_t c = chunk_at(q, nc);
+    fn(c * kParticleChunk, std::min(n, (c + 1) * kParticleChunk));
+  }
 }
 
 // The same for a function returning a count; returns the sum (exact in any order).
-template <class F>
-std::int64_t count_chunks(std::size_t n, int threads, std::size_t chunk, F&& fn) {
-  const std::size_t nc = chunk == 0 ? 1 : (n + chunk - 1) / chunk;
-  if (threads <= 1 || nc <= 1) return fn(std::size_t{0}, n);
+template <class F> std::int64_t count_chunks(std::size_t n, int threads, F&& fn) {
+  if (threads <= 1 || n < kParallelMin) return fn(std::size_t{0}, n);
+  const std::size_t nc = (n + kParticleChunk - 1) / kParticleChunk;
   std::int64_t total = 0;
 #pragma omp parallel for num_threads(threads) schedule(static) reduction(+ : total)
-  for (std::size_t c = 0; c < nc; ++c) total += fn(c * chunk, std::min(n, (c + 1) * chunk));
+  for (std::size_t q = 0; q < nc; ++q) {
+    const std::size_t c = chunk_at(q, nc);
+    total += fn(c * kParticleChunk, std::min(n, (c + 1) * kParticleChunk));
+  }
   return total;
 }
 

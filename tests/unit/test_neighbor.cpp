@@ -62,6 +62,7 @@ TEST_P(ForcePathVsAllPairs, ManySteps) {
         ForceField h;
         h.resize(s.particles.size());
         h.threads = threads;
+        h.parallel_min = 0; // the threaded kernels even for these 256 particles
         ForceTotals ht;
         compute_forces(s.particles, s.box, s.nlist, h, ht, false);
         EXPECT_EQ(ht.crossed, 0);
@@ -113,6 +114,7 @@ TEST(ForcePaths, CrossedSpinesAreReportedByBoth) {
       ForceField f;
       f.resize(2);
       f.threads = variant == 2 ? 2 : 1;
+      f.parallel_min = 0;
       ForceTotals tot;
       compute_forces(p, box, nl, f, tot, totals);
       EXPECT_EQ(tot.crossed, 1) << "alpha " << alpha << " variant " << variant;
