@@ -30,7 +30,7 @@ struct ForceField {
   // Threads of the forces-only evaluations (> 1: forces_threaded.cpp, the same bits), used
   // from parallel_min particles on (below, one thread is faster on this machine: README).
   int threads = 1;
-  std::size_t parallel_min = 4096; // = kParallelMin (parallel.hpp); tests set 0
+  std::size_t parallel_min = 8192; // = kParallelMin (parallel.hpp); tests set 0
   std::vector<double> pgx, pgy, pti, ptj; // per-pair force on i and torques (threaded scratch)
   std::vector<ForceTotals> tally;         // per-task blow-up counts (threaded scratch)
   void resize(std::size_t n) {

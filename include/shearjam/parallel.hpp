@@ -16,9 +16,10 @@ int resolve_threads(int requested);
 
 // Particles per chunk of the per-particle loops and of the force passes.
 inline constexpr std::size_t kParticleChunk = 256;
-// Below this many particles the per-particle loops stay on one thread (waking a team costs a
-// few microseconds on this machine; a loop over 4096 particles about as much).
-inline constexpr std::size_t kParallelMin = 4096;
+// Below this many particles everything stays on one thread: random starts are numbered along
+// rows only from kRowOrderMin = 8192 (init.hpp), and without that order two threads are slower
+// than one here (bench: 0.55x for disks at N = 4096).
+inline constexpr std::size_t kParallelMin = 8192;
 
 // Which chunk the q-th task is: the two halves of the particle index range interleaved
 // (0, h, 1, h+1, ...; h = ceil(nc/2)). A bidisperse system keeps its small particles in the

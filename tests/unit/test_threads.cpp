@@ -1,12 +1,17 @@
 // Threads change no bit: whole Heun runs on 1, 2 and 3 threads end in identical states
-// (positions, angles, list rebuilds) and identical samples. N = 5000 so that every threaded
-// loop really splits (per-particle loops chunk at kParticleChunk = 4096 particles, the pair
-// pass at 256 pairs, the gather at 256 particles), with list rebuilds, sampled steps, particles
-// wrapping through the Lees-Edwards boundary and a reset of the offset during the run.
+// (positions, angles, list rebuilds) and identical samples. N = 9000, above kParallelMin = 8192,
+// so that every threaded loop really splits (36 chunks of 256 particles, an odd last one), with
+// list rebuilds, sampled steps, particles wrapping through the Lees-Edwards boundary and a
+// reset of the offset during the run.
 #include <gtest/gtest.h>
 
 #include <cstring>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
+
+#include "shearjam/init.hpp"
 #include "shearjam/parallel.hpp"
 #include "sheared_state.hpp"
 
@@ -22,7 +27,7 @@ struct Outcome {
 
 Outcome run_on(int threads, double alpha, double phi) {
   // start at strain 0.4995 so that the offset resets within the run
-  System s = testing_support::sheared(5000, alpha, phi, 1e-3, 0, 0.4995);
+  System s = testing_support::sheared(9000, alpha, phi, 1e-3, 0, 0.4995);
   s.set_threads(threads);
   Outcome o;
   for (int k = 0; k < 400; ++k) {
@@ -74,4 +79,37 @@ INSTANTIATE_TEST_SUITE_P(Alphas, ThreadsChangeNoBit, ::testing::Values(0.0, 0.01
 TEST(Threads, ZeroMeansEveryCore) {
   EXPECT_GE(resolve_threads(0), 1);
   EXPECT_EQ(resolve_threads(3), 3);
+}
+
+// order_by_rows renumbers within each species only (the multiset of positions and angles of a
+// species is unchanged, shapes stay with their indices) and leaves each species sorted by
+// (row, x).
+TEST(OrderByRows, PermutesWithinSpeciesIntoRowOrder) {
+  Particles p = make_bidisperse(400, 2.0, 1.4);
+  std::uint64_t s = 7;
+  auto u = [&] { // a small LCG: any spread of values will do
+    s = s * 6364136223846793005ULL + 1442695040888963407ULL;
+    return static_cast<double>(s >> 11) / 9007199254740992.0;
+  };
+  for (std::size_t i = 0; i < p.size(); ++i) p.x[i] = 30 * u(), p.y[i] = 30 * u(), p.theta[i] = u();
+  const Particles before = p;
+  const double h = 3.7;
+  order_by_rows(p, h);
+  EXPECT_EQ(p.R, before.R);
+  EXPECT_EQ(p.a, before.a);
+  for (std::size_t b : {std::size_t{0}, std::size_t{200}}) {
+    std::vector<std::array<double, 3>> was, now;
+    for (std::size_t i = b; i < b + 200; ++i) {
+      was.push_back({before.x[i], before.y[i], before.theta[i]});
+      now.push_back({p.x[i], p.y[i], p.theta[i]});
+    }
+    std::sort(was.begin(), was.end());
+    auto sorted_now = now;
+    std::sort(sorted_now.begin(), sorted_now.end());
+    EXPECT_EQ(was, sorted_now) << "species starting at " << b;
+    for (std::size_t k = 1; k < now.size(); ++k) {
+      const double r0 = std::floor(now[k - 1][1] / h), r1 = std::floor(now[k][1] / h);
+      EXPECT_TRUE(r0 < r1 || (r0 == r1 && now[k - 1][0] <= now[k][0])) << k;
+    }
+  }
 }
