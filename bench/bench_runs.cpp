@@ -38,7 +38,7 @@ namespace {
 struct Shape {
   const char* name;
   double alpha, phi;
-  const char* study_n256;  // committed steady states (relative to the source tree), or null
+  const char* study_n256; // committed steady states (relative to the source tree), or null
   const char* study_n1024;
 };
 
@@ -70,14 +70,16 @@ std::string base_state(const Shape& s, long N, const fs::path& src, const fs::pa
   if (study && fs::exists(src / study)) return (src / study).string();
   const fs::path f = cache / fmt::format("{}-N{}.gsd", s.name, N);
   if (fs::exists(f)) return f.string();
-  std::fprintf(stderr, "bench: shearing %s N = %ld from its random start (cached in %s)\n",
-               s.name, N, f.c_str());
+  std::fprintf(stderr, "bench: shearing %s N = %ld from its random start (cached in %s)\n", s.name,
+               N, f.c_str());
   Config c = config_for(s, N, 1e-3, "");
   System a(c);
-  for (std::int64_t k = 0, n = steps_for(1.0, 1e-3, c.integrator.dt); k < n; ++k) a.advance(nullptr);
+  for (std::int64_t k = 0, n = steps_for(1.0, 1e-3, c.integrator.dt); k < n; ++k)
+    a.advance(nullptr);
   save(a, f.string() + ".tmp");
   System b(config_for(s, N, 1e-4, f.string() + ".tmp"));
-  for (std::int64_t k = 0, n = steps_for(0.2, 1e-4, c.integrator.dt); k < n; ++k) b.advance(nullptr);
+  for (std::int64_t k = 0, n = steps_for(0.2, 1e-4, c.integrator.dt); k < n; ++k)
+    b.advance(nullptr);
   save(b, f.string());
   fs::remove(f.string() + ".tmp");
   return f.string();
@@ -127,7 +129,8 @@ double resident_bytes() {
 }
 
 struct Result {
-  double steps_per_s, ns_per_particle_step, pairs_per_particle, steps_per_rebuild, bytes_per_particle;
+  double steps_per_s, ns_per_particle_step, pairs_per_particle, steps_per_rebuild,
+      bytes_per_particle;
 };
 
 // Steps per second of System::advance: warm-up, then `repeats` timed stretches of at least
@@ -168,8 +171,10 @@ int main(int argc, char** argv) {
   std::string json_out = "bench-runs.json";
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
-    if (a == "--quick") quick = true;
-    else if (a == "--json" && i + 1 < argc) json_out = argv[++i];
+    if (a == "--quick")
+      quick = true;
+    else if (a == "--json" && i + 1 < argc)
+      json_out = argv[++i];
     else {
       std::fprintf(stderr, "usage: shearjam_bench_runs [--quick] [--json FILE]\n");
       return 2;
@@ -179,8 +184,8 @@ int main(int argc, char** argv) {
   fs::create_directories(cache);
   const int repeats = quick ? 1 : 3, cores = resolve_threads(0);
   const double min_s = quick ? 0.3 : 1.0;
-  const std::vector<long> sizes =
-      quick ? std::vector<long>{1024, 16384} : std::vector<long>{256, 1024, 4096, 16384, 65536, 262144};
+  const std::vector<long> sizes = quick ? std::vector<long>{1024, 16384}
+                                        : std::vector<long>{256, 1024, 4096, 16384, 65536, 262144};
   struct Row {
     const Shape* shape;
     long N;
@@ -194,8 +199,10 @@ int main(int argc, char** argv) {
         if (t <= cores || t == 1) rows.push_back({s, N, t, 1e-4});
   for (const Shape& s : kShapes)
     for (int t : {1, 2}) {
-      if (s.alpha == 0.0 || s.alpha == 4.0) rows.push_back({&s, 1024, t, 1e-6});
-      else rows.push_back({&s, 1024, t, 1e-4});
+      if (s.alpha == 0.0 || s.alpha == 4.0)
+        rows.push_back({&s, 1024, t, 1e-6});
+      else
+        rows.push_back({&s, 1024, t, 1e-4});
     }
   nlohmann::json out = nlohmann::json::array();
   std::printf("| system | N | threads | rate | Heun steps/s | ns per particle-step | speed-up "
@@ -212,18 +219,23 @@ int main(int argc, char** argv) {
     const Result m = measure(config_for(*r.shape, r.N, r.rate, from), r.threads, repeats, min_s);
     if (r.threads == 1) serial = m.steps_per_s;
     std::printf("| %s (alpha %g, phi %g) | %ld | %d | %g | %.0f | %.1f | %s | %.2f | %.0f |\n",
-                r.shape->name, r.shape->alpha, r.shape->phi, r.N, r.threads, r.rate,
-                m.steps_per_s, m.ns_per_particle_step,
+                r.shape->name, r.shape->alpha, r.shape->phi, r.N, r.threads, r.rate, m.steps_per_s,
+                m.ns_per_particle_step,
                 r.threads == 1 ? "1" : fmt::format("{:.2f}", m.steps_per_s / serial).c_str(),
                 m.pairs_per_particle, m.steps_per_rebuild);
     std::fflush(stdout);
-    out.push_back({{"system", r.shape->name}, {"alpha", r.shape->alpha}, {"phi", r.shape->phi},
-                   {"N", r.N}, {"threads", r.threads}, {"rate", r.rate},
+    out.push_back({{"system", r.shape->name},
+                   {"alpha", r.shape->alpha},
+                   {"phi", r.shape->phi},
+                   {"N", r.N},
+                   {"threads", r.threads},
+                   {"rate", r.rate},
                    {"steps_per_second", m.steps_per_s},
                    {"ns_per_particle_step", m.ns_per_particle_step},
                    {"pairs_per_particle", m.pairs_per_particle},
                    {"steps_per_rebuild", m.steps_per_rebuild},
-                   {"bytes_per_particle", m.bytes_per_particle}, {"repeats", repeats}});
+                   {"bytes_per_particle", m.bytes_per_particle},
+                   {"repeats", repeats}});
   }
   std::ofstream(json_out) << out.dump(1) << "\n";
   return 0;

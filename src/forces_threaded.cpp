@@ -33,8 +33,8 @@ SHEARJAM_MULTIVERSION void disk_pairs(std::size_t k0, std::size_t k1, const Pair
   for (std::size_t k = k0; k < k1; k += detail::kPairBlock) {
     const std::size_t m = std::min(detail::kPairBlock, k1 - k);
     const std::int32_t *I = in.first + k, *J = in.nbr + k;
-    if (detail::disk_block(m, I, J, in.x, in.y, in.R, in.L, in.inv_L, in.gL, gx + k, gy + k) >
-        0) [[unlikely]]
+    if (detail::disk_block(m, I, J, in.x, in.y, in.R, in.L, in.inv_L, in.gL, gx + k, gy + k) > 0)
+        [[unlikely]]
       detail::locate_coincident(m, I, J, in.x, in.y, in.L, in.inv_L, in.gL, tally);
   }
 }
@@ -47,8 +47,8 @@ SHEARJAM_MULTIVERSION void rod_pairs(std::size_t k0, std::size_t k1, const PairI
     const std::size_t m = std::min(detail::kPairBlock, k1 - k);
     const std::int32_t *I = in.first + k, *J = in.nbr + k;
     detail::rod_load(m, I, J, in.x, in.y, in.ux, in.uy, in.a, in.R, s);
-    detail::rod_block(static_cast<int>(m), in.L, in.inv_L, in.gL, s.dx, s.dy, s.uxi, s.uyi,
-                      s.uxj, s.uyj, s.ai, s.aj, s.d, gx + k, gy + k, ti + k, tj + k, s.flag);
+    detail::rod_block(static_cast<int>(m), in.L, in.inv_L, in.gL, s.dx, s.dy, s.uxi, s.uyi, s.uxj,
+                      s.uyj, s.ai, s.aj, s.d, gx + k, gy + k, ti + k, tj + k, s.flag);
     for (std::size_t q = 0; q < m; ++q) {
       if (s.flag[q] != 2.0) [[likely]]
         continue;
@@ -77,9 +77,8 @@ gather(std::size_t c, std::size_t i0, std::size_t i1, const NeighborList& nl,
        const double* __restrict gx, const double* __restrict gy, const double* __restrict ti,
        const double* __restrict tj, double* __restrict fx, double* __restrict fy,
        double* __restrict tau) {
-  const std::int32_t *start = nl.start().data(), *first = nl.first().data(),
-                     *nbr = nl.nbr().data(), *in_start = nl.in_start().data(),
-                     *in_pair = nl.in_pair().data();
+  const std::int32_t *start = nl.start().data(), *first = nl.first().data(), *nbr = nl.nbr().data(),
+                     *in_start = nl.in_start().data(), *in_pair = nl.in_pair().data();
   for (std::size_t i = i0; i < i1; ++i) fx[i] = 0.0, fy[i] = 0.0, tau[i] = 0.0;
   for (std::int32_t q = in_start[c]; q < in_start[c + 1]; ++q) {
     const std::int32_t k = in_pair[q], j = nbr[k];
@@ -103,8 +102,8 @@ SHEARJAM_MULTIVERSION void gather_disks(std::size_t c, std::size_t i0, std::size
 
 SHEARJAM_MULTIVERSION void gather_rods(std::size_t c, std::size_t i0, std::size_t i1,
                                        const NeighborList& nl, ForceField& f) {
-  gather<true>(c, i0, i1, nl, f.pgx.data(), f.pgy.data(), f.pti.data(), f.ptj.data(),
-               f.fx.data(), f.fy.data(), f.tau.data());
+  gather<true>(c, i0, i1, nl, f.pgx.data(), f.pgy.data(), f.pti.data(), f.ptj.data(), f.fx.data(),
+               f.fy.data(), f.tau.data());
 }
 
 } // namespace
@@ -120,9 +119,9 @@ void compute_forces_threaded(const Particles& p, const Box& box, const NeighborL
   const std::size_t particle_tasks = (n + kParticleTask - 1) / kParticleTask;
   f.tally.assign(particle_tasks, ForceTotals{});
   const std::int32_t* start = nl.start().data();
-  const PairInputs in{nl.first().data(), nl.nbr().data(), p.x.data(), p.y.data(),
-                      p.R.data(),        p.a.data(),     f.ux.data(), f.uy.data(),
-                      box.L,             1.0 / box.L,    box.gamma * box.L};
+  const PairInputs in{nl.first().data(), nl.nbr().data(), p.x.data(),  p.y.data(), p.R.data(),
+                      p.a.data(),        f.ux.data(),     f.uy.data(), box.L,      1.0 / box.L,
+                      box.gamma * box.L};
   const bool disks = f.disks;
 #pragma omp parallel num_threads(f.threads)
   {
@@ -141,7 +140,8 @@ void compute_forces_threaded(const Particles& p, const Box& box, const NeighborL
       const std::size_t c = chunk_at(q, particle_tasks);
       const std::size_t i0 = c * kParticleTask, i1 = std::min(n, i0 + kParticleTask);
       const auto k0 = static_cast<std::size_t>(start[i0]), k1 = static_cast<std::size_t>(start[i1]);
-      if (disks) disk_pairs(k0, k1, in, f.pgx.data(), f.pgy.data(), f.tally[c]);
+      if (disks)
+        disk_pairs(k0, k1, in, f.pgx.data(), f.pgy.data(), f.tally[c]);
       else
         rod_pairs(k0, k1, in, f.pgx.data(), f.pgy.data(), f.pti.data(), f.ptj.data(), f.tally[c]);
     }

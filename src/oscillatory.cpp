@@ -74,8 +74,8 @@ void add_oscillatory_summary(const Config& c, const Schedule& sch,
     if (sch.averaged(k, samples[k].strain)) steady.push_back(samples[k]);
   // R_half_pi (from the contact-angle histogram, already restricted to the steady periods)
   // is kept; everything else is averaged over the steady periods.
-  nlohmann::json obs = steady_state_observables(
-      steady, -std::numeric_limits<double>::infinity(), sch.rate_scale);
+  nlohmann::json obs =
+      steady_state_observables(steady, -std::numeric_limits<double>::infinity(), sch.rate_scale);
   obs["R_half_pi"] = j["observables"]["R_half_pi"];
   j["observables"] = obs;
   j.erase("strain");

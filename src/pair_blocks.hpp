@@ -42,8 +42,8 @@ disk_block(std::size_t m, const std::int32_t* __restrict I, const std::int32_t* 
 
 // The first coincident pair of a block in pair order, counted into tot (a blow-up: no normal).
 inline void locate_coincident(std::size_t m, const std::int32_t* I, const std::int32_t* J,
-                              const double* x, const double* y, double L, double inv_L,
-                              double gL, ForceTotals& tot) {
+                              const double* x, const double* y, double L, double inv_L, double gL,
+                              ForceTotals& tot) {
   for (std::size_t q = 0; q < m; ++q) {
     double dx = x[I[q]] - x[J[q]], dy = y[I[q]] - y[J[q]];
     Box::minimum_image(dx, dy, L, inv_L, gL);
@@ -131,12 +131,11 @@ rod_block(int m, double L, double inv_L, double gL, double* __restrict bdx, doub
   }
 }
 
-
 // A pair flagged 2 by rod_block (nearly parallel or crossed spines) redone by the scalar
 // pair_force. Returns false when the pair adds nothing (no contact, or crossed: *crossed set).
 __attribute__((always_inline)) inline bool rod_redo(const RodScratch& s, std::size_t q, double Ri,
-                                                    double Rj, double& gx, double& gy,
-                                                    double& ti, double& tj, bool& crossed) {
+                                                    double Rj, double& gx, double& gy, double& ti,
+                                                    double& tj, bool& crossed) {
   const PairForce pf = pair_force({s.dx[q], s.dy[q]}, {s.uxi[q], s.uyi[q]}, s.ai[q], Ri,
                                   {s.uxj[q], s.uyj[q]}, s.aj[q], Rj, false);
   crossed = pf.contact && pf.crossed;

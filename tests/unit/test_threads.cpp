@@ -11,9 +11,9 @@
 #include <array>
 #include <cmath>
 
+#include "sheared_state.hpp"
 #include "shearjam/init.hpp"
 #include "shearjam/parallel.hpp"
-#include "sheared_state.hpp"
 
 using namespace shearjam;
 

@@ -17,8 +17,8 @@ using testing_support::TmpDir;
 
 namespace {
 
-Config oscillatory(long N, double alpha, double phi, double amplitude, double period,
-                   long cycles, long discard) {
+Config oscillatory(long N, double alpha, double phi, double amplitude, double period, long cycles,
+                   long discard) {
   Config c;
   c.system.N = N;
   c.system.alpha = alpha;
@@ -93,7 +93,8 @@ TEST(Oscillatory, AJammedPackingIsASolid) {
   TmpDir d;
   const auto s = run_in(oscillatory(64, 0.0, 0.88, 0.01, 2000.0, 3, 1), d.file("run"));
   const auto& w = s["oscillatory"];
-  const double gp = w["G_prime"]["mean"].get<double>(), gpp = w["G_double_prime"]["mean"].get<double>();
+  const double gp = w["G_prime"]["mean"].get<double>(),
+               gpp = w["G_double_prime"]["mean"].get<double>();
   EXPECT_GT(gpp, 0.0);
   EXPECT_GT(gp, 3.0 * gpp);
 }
