@@ -59,6 +59,7 @@ add_library(shearjam_core
   src/jam.cpp
   src/init.cpp
   src/observables.cpp
+  src/observable_table.cpp
   src/statistics.cpp
   src/config.cpp
   src/atomic_file.cpp

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <span>
 
+#include "shearjam/observable_table.hpp"
 #include "shearjam/statistics.hpp"
 #include <functional>
 #include "shearjam/version.hpp"
@@ -33,118 +34,46 @@ nlohmann::json steady_state_observables(const std::vector<Sample>& samples, doub
   for (const auto& s : samples)
     if (s.strain > discard) ss.push_back(s);
   const std::size_t n = ss.size();
-  auto col = [&](auto get) {
-    std::vector<double> v(n);
-    for (std::size_t i = 0; i < n; ++i) v[i] = get(ss[i]);
-    return v;
-  };
-  const auto pxx = col([](const Sample& s) { return s.p_el[0] + s.p_dis[0]; });
-  const auto pxy = col([](const Sample& s) { return s.p_el[1] + s.p_dis[1]; });
-  const auto pyx = col([](const Sample& s) { return s.p_el[2] + s.p_dis[2]; });
-  const auto pyy = col([](const Sample& s) { return s.p_el[3] + s.p_dis[3]; });
-  const auto pel = col([](const Sample& s) { return 0.5 * (s.p_el[0] + s.p_el[3]); });
-  const auto pdis = col([](const Sample& s) { return 0.5 * (s.p_dis[0] + s.p_dis[3]); });
-  const auto energy = col([](const Sample& s) { return s.energy; });
-  const auto Z = col([](const Sample& s) { return s.Z; });
-  const auto nc = col([](const Sample& s) { return s.nematic_c; });
-  const auto ns = col([](const Sample& s) { return s.nematic_s; });
-  const auto S2 = col([](const Sample& s) { return nematic_S2(s.nematic_c, s.nematic_s); });
-  const auto rot = col([](const Sample& s) { return s.rotation_rate; });
-
   nlohmann::json out;
-  // Block length for the derived quantities: the longest plateau block of their inputs.
-  std::size_t bs = 1;
-  bool tensor_converged = true;
-  for (const auto* v : {&pxx, &pxy, &pyy}) {
-    const ErrorEstimate e = blocked_mean(*v);
-    bs = std::max(bs, e.block_size);
-    tensor_converged = tensor_converged && e.converged;
-  }
-  const std::vector<std::span<const double>> tensor = {pxx, pxy, pyx, pyy};
-  auto derived = [&](const char* name, double StressDerived::*field) {
-    ErrorEstimate e = jackknife(tensor, bs, [&](const std::vector<double>& m) {
-      const double pt[4] = {m[0], m[1], m[2], m[3]};
-      return derive_stress(pt, rate).*field;
-    });
-    e.converged = tensor_converged;
-    out[name] = entry(e);
-  };
-  derived("p", &StressDerived::p);
-  derived("sigma", &StressDerived::sigma);
-  derived("sigma_xy", &StressDerived::sigma_xy);
-  derived("N1", &StressDerived::N1);
-  derived("theta_minus_deg", &StressDerived::theta_minus_deg);
-  derived("eta", &StressDerived::eta);
-  derived("eta_p", &StressDerived::eta_p);
-  derived("mu", &StressDerived::mu);
-  derived("J", &StressDerived::J);
-  out["p_el"] = entry(blocked_mean(pel));
-  out["p_dis"] = entry(blocked_mean(pdis));
-  out["energy"] = entry(blocked_mean(energy));
-  out["Z"] = entry(blocked_mean(Z));
-  out["S2"] = entry(blocked_mean(S2));
-  const auto ec = blocked_mean(nc), es = blocked_mean(ns);
-  ErrorEstimate t2 = jackknife({nc, ns}, std::max(ec.block_size, es.block_size),
-                               [](const std::vector<double>& m) { return nematic_theta2_deg(m[0], m[1]); });
-  t2.converged = ec.converged && es.converged;
-  out["theta2_deg"] = entry(t2);
-  out["rotation_rate"] = entry(blocked_mean(rot));
-
-  // Contact statistics: ratios of averaged per-particle sums, errors by jackknife.
-  const auto nonr = col([](const Sample& s) { return s.nonrattlers; });
-  const auto znr = col([](const Sample& s) { return s.z_nr; });
-  const auto znr1 = col([](const Sample& s) { return s.z_nr_once; });
-  const auto ends = col([](const Sample& s) { return s.ends; });
-  const auto flat = col([](const Sample& s) { return s.ends_flat; });
-  const auto ctt = col([](const Sample& s) { return s.contacts[0]; });
-  const auto cts = col([](const Sample& s) { return s.contacts[1]; });
-  const auto css = col([](const Sample& s) { return s.contacts[2]; });
-  std::vector<std::vector<double>> cm(3), sm(3);
-  for (int m = 0; m < 3; ++m) {
-    cm[m] = col([m](const Sample& s) { return s.cos_m[m]; });
-    sm[m] = col([m](const Sample& s) { return s.sin_m[m]; });
-  }
-  auto ratio = [&](const char* name, const std::vector<std::span<const double>>& in,
-                   const std::function<double(const std::vector<double>&)>& f) {
-    std::size_t b = 1;
-    bool conv = true;
-    for (const auto& v : in) {
-      const ErrorEstimate e = blocked_mean(v);
-      b = std::max(b, e.block_size);
-      conv = conv && e.converged;
+  using E = ObservableRow::Estimate;
+  for (const ObservableRow& row : observable_table()) {
+    if (row.estimate == E::None) continue;
+    if (row.estimate == E::Mean) {
+      std::vector<double> v(n);
+      for (std::size_t i = 0; i < n; ++i) v[i] = observable_value(row, ss[i], rate);
+      out[row.name] = entry(blocked_mean(v));
+      continue;
     }
-    ErrorEstimate e = jackknife(in, b, f);
-    e.converged = conv;
-    out[name] = entry(e);
-  };
-  ratio("Z_no_rattlers", {znr, nonr}, [](const auto& m) { return m[0] / m[1]; });
-  ratio("Z_side_once", {znr1, nonr}, [](const auto& m) { return m[0] / m[1]; });
-  ratio("rattler_fraction", {nonr}, [](const auto& m) { return 1.0 - m[0]; });
-  // Contact types, side-side with double weight (Fig. 18); all contacts, rattlers included.
-  auto frac = [](int k) {
-    return [k](const std::vector<double>& m) {
-      const double w[3] = {m[0], m[1], 2.0 * m[2]};
-      return w[k] / (w[0] + w[1] + w[2]);
+    // Function or Angle: a function of the inputs' means, jackknifed over blocks of the
+    // largest plateau block of the inputs that set it.
+    std::vector<std::vector<double>> in(row.inputs.size(), std::vector<double>(n));
+    for (std::size_t k = 0; k < in.size(); ++k)
+      for (std::size_t i = 0; i < n; ++i) in[k][i] = row.inputs[k](ss[i]);
+    const std::size_t nblock = row.block_inputs ? row.block_inputs : in.size();
+    std::size_t bs = 1;
+    bool converged = true;
+    for (std::size_t k = 0; k < nblock; ++k) {
+      const ErrorEstimate e = blocked_mean(in[k]);
+      bs = std::max(bs, e.block_size);
+      converged = converged && e.converged;
+    }
+    const std::vector<std::span<const double>> spans(in.begin(), in.end());
+    std::function<double(const std::vector<double>&)> f = [&row, rate](const auto& m) {
+      return row.value(m.data(), rate);
     };
-  };
-  ratio("frac_tip_tip", {ctt, cts, css}, frac(0));
-  ratio("frac_tip_side", {ctt, cts, css}, frac(1));
-  ratio("frac_side_side", {ctt, cts, css}, frac(2));
-  ratio("P_side", {flat, ends}, [](const auto& m) { return m[0] / m[1]; });
-  const char* c_name[3] = {"C2", "C4", "C6"};
-  const char* t_name[3] = {"theta_c2_deg", "theta_c4_deg", "theta_c6_deg"};
-  for (int m = 0; m < 3; ++m) {
-    const int order = 2 * (m + 1);
-    ratio(c_name[m], {cm[m], sm[m], ends},
-          [](const auto& v) { return contact_order(v[0], v[1], v[2]); });
-    // An angle modulo P: jackknife its deviation from the full estimate, wrapped to (-P/2, P/2].
-    const double period = 360.0 / order;
-    const double t0 = contact_direction_deg(mean_of(cm[m]), mean_of(sm[m]), order);
-    ratio(t_name[m], {cm[m], sm[m]}, [order, period, t0](const auto& v) {
-      double d = contact_direction_deg(v[0], v[1], order) - t0;
-      d -= period * std::round(d / period);
-      return t0 + d;
-    });
+    if (row.estimate == E::Angle) {
+      std::vector<double> full(in.size());
+      for (std::size_t k = 0; k < in.size(); ++k) full[k] = mean_of(in[k]);
+      const double t0 = row.value(full.data(), rate), period = row.period;
+      f = [&row, rate, t0, period](const auto& m) {
+        double d = row.value(m.data(), rate) - t0;
+        d -= period * std::round(d / period);
+        return t0 + d;
+      };
+    }
+    ErrorEstimate e = jackknife(spans, bs, f);
+    e.converged = converged;
+    out[row.name] = entry(e);
   }
   return out;
 }

@@ -1,5 +1,7 @@
 #include "shearjam/timeseries.hpp"
 
+#include "shearjam/observable_table.hpp"
+
 #include <hdf5.h>
 #include <stdexcept>
 
@@ -68,62 +70,21 @@ struct QuietHdf5 {
 } // namespace
 
 const std::vector<std::string>& timeseries_names() {
-  // clang-format off
-  static const std::vector<std::string> names = {
-      "strain",   "p_el_xx",  "p_el_xy",  "p_el_yx", "p_el_yy", "p_dis_xx",        "p_dis_xy",
-      "p_dis_yx", "p_dis_yy", "p_xx",     "p_xy",    "p_yx",    "p_yy",            "p",
-      "sigma",    "sigma_xy", "N1",       "theta_minus_deg",    "eta",             "eta_p",
-      "mu",       "J",        "energy",   "Z",       "Z_tip_tip", "Z_tip_side",    "Z_side_side",
-      "S2",       "theta2_deg", "rotation_rate", "Z_no_rattlers", "rattler_fraction",
-      "Z_side_once", "P_side", "C2", "C4", "C6", "theta_c2_deg", "theta_c4_deg", "theta_c6_deg"};
-  // clang-format on
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> v;
+    for (const ObservableRow& row : observable_table())
+      if (row.series) v.emplace_back(row.name);
+    return v;
+  }();
   return names;
 }
 
 std::vector<double> timeseries_row(const Sample& s, double rate) {
-  double pt[4];
-  for (int k = 0; k < 4; ++k) pt[k] = s.p_el[k] + s.p_dis[k];
-  const StressDerived d = derive_stress(pt, rate);
-  return {s.strain,
-          s.p_el[0],
-          s.p_el[1],
-          s.p_el[2],
-          s.p_el[3],
-          s.p_dis[0],
-          s.p_dis[1],
-          s.p_dis[2],
-          s.p_dis[3],
-          pt[0],
-          pt[1],
-          pt[2],
-          pt[3],
-          d.p,
-          d.sigma,
-          d.sigma_xy,
-          d.N1,
-          d.theta_minus_deg,
-          d.eta,
-          d.eta_p,
-          d.mu,
-          d.J,
-          s.energy,
-          s.Z,
-          s.contacts[0],
-          s.contacts[1],
-          s.contacts[2],
-          nematic_S2(s.nematic_c, s.nematic_s),
-          nematic_theta2_deg(s.nematic_c, s.nematic_s),
-          s.rotation_rate,
-          s.z_nr / s.nonrattlers,
-          1.0 - s.nonrattlers,
-          s.z_nr_once / s.nonrattlers,
-          s.ends_flat / s.ends,
-          contact_order(s.cos_m[0], s.sin_m[0], s.ends),
-          contact_order(s.cos_m[1], s.sin_m[1], s.ends),
-          contact_order(s.cos_m[2], s.sin_m[2], s.ends),
-          contact_direction_deg(s.cos_m[0], s.sin_m[0], 2),
-          contact_direction_deg(s.cos_m[1], s.sin_m[1], 4),
-          contact_direction_deg(s.cos_m[2], s.sin_m[2], 6)};
+  std::vector<double> v;
+  v.reserve(timeseries_names().size());
+  for (const ObservableRow& row : observable_table())
+    if (row.series) v.push_back(observable_value(row, s, rate));
+  return v;
 }
 
 void write_timeseries(const std::string& path, const std::vector<Sample>& samples, double rate,
