@@ -28,27 +28,33 @@ struct PairInputs {
   double L, inv_L, gL;
 };
 
+// Pass 1 writes each pair's results side by side (disks: force on i; rods: force on i and the
+// two torques), so that the gather touches one cache line per pair, not one per quantity.
 SHEARJAM_MULTIVERSION void disk_pairs(std::size_t k0, std::size_t k1, const PairInputs& in,
-                                      double* gx, double* gy, ForceTotals& tally) {
+                                      double* out, ForceTotals& tally) {
+  alignas(64) double bgx[detail::kPairBlock], bgy[detail::kPairBlock];
   for (std::size_t k = k0; k < k1; k += detail::kPairBlock) {
     const std::size_t m = std::min(detail::kPairBlock, k1 - k);
     const std::int32_t *I = in.first + k, *J = in.nbr + k;
-    if (detail::disk_block(m, I, J, in.x, in.y, in.R, in.L, in.inv_L, in.gL, gx + k, gy + k) > 0)
+    if (detail::disk_block(m, I, J, in.x, in.y, in.R, in.L, in.inv_L, in.gL, bgx, bgy) > 0)
         [[unlikely]]
       detail::locate_coincident(m, I, J, in.x, in.y, in.L, in.inv_L, in.gL, tally);
+    double* o = out + 2 * k;
+    for (std::size_t q = 0; q < m; ++q) o[2 * q] = bgx[q], o[2 * q + 1] = bgy[q];
   }
 }
 
 SHEARJAM_MULTIVERSION void rod_pairs(std::size_t k0, std::size_t k1, const PairInputs& in,
-                                     double* gx, double* gy, double* ti, double* tj,
-                                     ForceTotals& tally) {
+                                     double* out, ForceTotals& tally) {
   detail::RodScratch s;
-  for (std::size_t k = k0; k < k1; k += detail::kPairBlock) {
-    const std::size_t m = std::min(detail::kPairBlock, k1 - k);
+  constexpr std::size_t B = detail::kPairBlock;
+  alignas(64) double bfx[B], bfy[B], bti[B], btj[B];
+  for (std::size_t k = k0; k < k1; k += B) {
+    const std::size_t m = std::min(B, k1 - k);
     const std::int32_t *I = in.first + k, *J = in.nbr + k;
     detail::rod_load(m, I, J, in.x, in.y, in.ux, in.uy, in.a, in.R, s);
     detail::rod_block(static_cast<int>(m), in.L, in.inv_L, in.gL, s.dx, s.dy, s.uxi, s.uyi, s.uxj,
-                      s.uyj, s.ai, s.aj, s.d, gx + k, gy + k, ti + k, tj + k, s.flag);
+                      s.uyj, s.ai, s.aj, s.d, bfx, bfy, bti, btj, s.flag);
     for (std::size_t q = 0; q < m; ++q) {
       if (s.flag[q] != 2.0) [[likely]]
         continue;
@@ -56,12 +62,15 @@ SHEARJAM_MULTIVERSION void rod_pairs(std::size_t k0, std::size_t k1, const PairI
       bool crossed = false;
       // a pair that adds nothing in the serial loop adds exact zeros here: the same sums
       detail::rod_redo(s, q, in.R[I[q]], in.R[J[q]], fx, fy, t1, t2, crossed);
-      gx[k + q] = fx, gy[k + q] = fy, ti[k + q] = t1, tj[k + q] = t2;
+      bfx[q] = fx, bfy[q] = fy, bti[q] = t1, btj[q] = t2;
       if (crossed && tally.crossed++ == 0) {
         tally.crossed_i = I[q];
         tally.crossed_j = J[q];
       }
     }
+    double* o = out + 4 * k;
+    for (std::size_t q = 0; q < m; ++q)
+      o[4 * q] = bfx[q], o[4 * q + 1] = bfy[q], o[4 * q + 2] = bti[q], o[4 * q + 3] = btj[q];
   }
 }
 
@@ -71,39 +80,39 @@ SHEARJAM_MULTIVERSION void rod_pairs(std::size_t k0, std::size_t k1, const PairI
 // which it is second have a lower index than its own. A flat loop over pairs, not over
 // particles, so there is no inner loop of varying length. Starting from +0 and adding +-0 never
 // gives -0, so skipping a zero (the serial loop's `continue`) and adding it are the same.
-template <bool Rods>
+// S: doubles per pair in `out` (2: disks, 4: rods).
+template <std::size_t S>
 __attribute__((always_inline)) inline void
 gather(std::size_t c, std::size_t i0, std::size_t i1, const NeighborList& nl,
-       const double* __restrict gx, const double* __restrict gy, const double* __restrict ti,
-       const double* __restrict tj, double* __restrict fx, double* __restrict fy,
+       const double* __restrict out, double* __restrict fx, double* __restrict fy,
        double* __restrict tau) {
   const std::int32_t *start = nl.start().data(), *first = nl.first().data(), *nbr = nl.nbr().data(),
                      *in_start = nl.in_start().data(), *in_pair = nl.in_pair().data();
   for (std::size_t i = i0; i < i1; ++i) fx[i] = 0.0, fy[i] = 0.0, tau[i] = 0.0;
   for (std::int32_t q = in_start[c]; q < in_start[c + 1]; ++q) {
     const std::int32_t k = in_pair[q], j = nbr[k];
-    fx[j] -= gx[k];
-    fy[j] -= gy[k];
-    if constexpr (Rods) tau[j] += tj[k];
+    const double* o = out + S * static_cast<std::size_t>(k);
+    fx[j] -= o[0];
+    fy[j] -= o[1];
+    if constexpr (S == 4) tau[j] += o[3];
   }
   for (std::int32_t k = start[i0]; k < start[i1]; ++k) {
     const std::int32_t i = first[k];
-    fx[i] += gx[k];
-    fy[i] += gy[k];
-    if constexpr (Rods) tau[i] += ti[k];
+    const double* o = out + S * static_cast<std::size_t>(k);
+    fx[i] += o[0];
+    fy[i] += o[1];
+    if constexpr (S == 4) tau[i] += o[2];
   }
 }
 
 SHEARJAM_MULTIVERSION void gather_disks(std::size_t c, std::size_t i0, std::size_t i1,
                                         const NeighborList& nl, ForceField& f) {
-  gather<false>(c, i0, i1, nl, f.pgx.data(), f.pgy.data(), nullptr, nullptr, f.fx.data(),
-                f.fy.data(), f.tau.data());
+  gather<2>(c, i0, i1, nl, f.pair_out.data(), f.fx.data(), f.fy.data(), f.tau.data());
 }
 
 SHEARJAM_MULTIVERSION void gather_rods(std::size_t c, std::size_t i0, std::size_t i1,
                                        const NeighborList& nl, ForceField& f) {
-  gather<true>(c, i0, i1, nl, f.pgx.data(), f.pgy.data(), f.pti.data(), f.ptj.data(), f.fx.data(),
-               f.fy.data(), f.tau.data());
+  gather<4>(c, i0, i1, nl, f.pair_out.data(), f.fx.data(), f.fy.data(), f.tau.data());
 }
 
 } // namespace
@@ -115,7 +124,7 @@ void compute_forces_threaded(const Particles& p, const Box& box, const NeighborL
   for (std::size_t i = 0; i < n; ++i) rods += p.a[i] != 0.0;
   f.disks = rods == 0;
   // resize, not assign: no allocation once the arrays have reached the list's length
-  for (auto* v : {&f.pgx, &f.pgy, &f.pti, &f.ptj}) v->resize(np);
+  f.pair_out.resize((f.disks ? 2 : 4) * np);
   const std::size_t particle_tasks = (n + kParticleTask - 1) / kParticleTask;
   f.tally.assign(particle_tasks, ForceTotals{});
   const std::int32_t* start = nl.start().data();
@@ -141,9 +150,9 @@ void compute_forces_threaded(const Particles& p, const Box& box, const NeighborL
       const std::size_t i0 = c * kParticleTask, i1 = std::min(n, i0 + kParticleTask);
       const auto k0 = static_cast<std::size_t>(start[i0]), k1 = static_cast<std::size_t>(start[i1]);
       if (disks)
-        disk_pairs(k0, k1, in, f.pgx.data(), f.pgy.data(), f.tally[c]);
+        disk_pairs(k0, k1, in, f.pair_out.data(), f.tally[c]);
       else
-        rod_pairs(k0, k1, in, f.pgx.data(), f.pgy.data(), f.pti.data(), f.ptj.data(), f.tally[c]);
+        rod_pairs(k0, k1, in, f.pair_out.data(), f.tally[c]);
     }
 #pragma omp for schedule(static)
     for (std::size_t q = 0; q < particle_tasks; ++q) {

@@ -31,7 +31,7 @@ struct ForceField {
   // from parallel_min particles on (below, one thread is faster on this machine: README).
   int threads = 1;
   std::size_t parallel_min = 8192; // = kParallelMin (parallel.hpp); tests set 0
-  std::vector<double> pgx, pgy, pti, ptj; // per-pair force on i and torques (threaded scratch)
+  std::vector<double> pair_out; // per pair: force on i (and torques on i, j) (threaded scratch)
   std::vector<ForceTotals> tally;         // per-task blow-up counts (threaded scratch)
   void resize(std::size_t n) {
     for (auto* v : {&fx, &fy, &tau, &ux, &uy}) v->assign(n, 0.0);
