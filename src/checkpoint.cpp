@@ -168,6 +168,7 @@ RunState decode(const char* data, std::size_t n, const std::string& path) {
   nl.thr = r.get_vec<double>();
   nl.start = r.get_vec<std::int32_t>();
   nl.nbr = r.get_vec<std::int32_t>();
+  nl.L_ref = s.L; // a checkpointed run's box side never changes
   const auto ns = r.get<std::uint64_t>();
   if (ns > n / sizeof(double)) r.fail();
   s.samples.resize(ns);

@@ -53,7 +53,8 @@ void overdamped_velocities(const Particles& p, const Mobility& m, const ForceFie
 }
 
 Heun::Heun(double dt, const Flow& flow, const Particles& p)
-    : dt_(dt), flow_(flow), rate_scale_(flow_rate_scale(flow)), mob_(p) {
+    : dt_(dt), flow_(flow), rate_scale_(flow_rate_scale(flow)), shear_(flow_is_shear(flow)),
+      mob_(p) {
   const std::size_t n = p.size();
   f_.resize(n);
   for (auto* v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_, &vx2_, &vy2_, &w2_}) v->assign(n, 0.0);
@@ -67,17 +68,26 @@ void Heun::check_crossed(std::int64_t n) const {
                n, strain_at(n));
 }
 
-void Heun::first_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample,
-                       Sampler* sampler) {
+void Heun::begin(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample,
+                 Sampler* sampler) {
   if (p.size() != mob_.inv_area.size())
     throw std::invalid_argument("Heun: particles differ from those it was built for");
+  if (!shear_) {
+    if (sample)
+      throw std::logic_error("Heun: sampling needs a shear flow (the observables are those of "
+                             "simple shear)");
+    if (!(L0_ > 0.0)) throw std::logic_error("Heun: compression without set_box_length_origin");
+    box.L = box_length_at(n);
+  }
   const double g = box_strain_at(n);
   box.gamma = lees_edwards_offset(g);
   nl.update(p, box, g);
-  compute_forces(p, box, nl, f_, tot_, sample != nullptr,
+  compute_forces(p, box, nl, f_, tot_, sample != nullptr || !shear_,
                  sample && sampler ? sampler->records() : nullptr);
   check_crossed(n);
-  const double rate = rate_at(n);
+  // Under compression, in box units the host flow drops out and exerts no torque: the
+  // velocities are the non-affine ones, those of zero shear rate.
+  const double rate = shear_ ? rate_at(n) : 0.0;
   overdamped_velocities(p, mob_, f_, rate, vx1_.data(), vy1_.data(), w1_.data(), threads_);
   if (sample && sampler)
     sampler->measure(p, box, tot_, w1_.data(), rate, rate_scale_, strain_at(n), *sample);
@@ -86,7 +96,7 @@ void Heun::first_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n,
 
 void Heun::sample_only(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample& sample,
                        Sampler* sampler) {
-  first_stage(p, box, nl, n, &sample, sampler);
+  begin(p, box, nl, n, &sample, sampler);
 }
 
 namespace {
@@ -117,6 +127,31 @@ SHEARJAM_MULTIVERSION std::size_t correct(std::size_t n, double h, double* __res
   return nonfinite;
 }
 
+// The same in box units for a box shrinking by lambda over the step (isotropic compression):
+// predictor q0 = q, q = lambda (q + dt v); corrector q = lambda q0 + h (lambda v1 + v2), i.e.
+// Heun for the box coordinate s = q / L, ds/dt = v / L, in which the host motion drops out.
+SHEARJAM_MULTIVERSION void predict_scaled(std::size_t n, double dt, double lambda,
+                                          double* __restrict q, double* __restrict q0,
+                                          const double* __restrict v) {
+  for (std::size_t i = 0; i < n; ++i) {
+    q0[i] = q[i];
+    q[i] = lambda * (q[i] + dt * v[i]);
+  }
+}
+
+SHEARJAM_MULTIVERSION std::size_t correct_scaled(std::size_t n, double h, double lambda,
+                                                 double* __restrict q, const double* __restrict q0,
+                                                 const double* __restrict v1,
+                                                 const double* __restrict v2) {
+  constexpr double kMax = std::numeric_limits<double>::max();
+  std::size_t nonfinite = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    q[i] = lambda * q0[i] + h * (lambda * v1[i] + v2[i]);
+    nonfinite += !(std::abs(q[i]) <= kMax);
+  }
+  return nonfinite;
+}
+
 // How many particles are outside the primary cell [0, L)^2.
 SHEARJAM_MULTIVERSION std::size_t count_outside(std::size_t n, double L, const double* __restrict x,
                                                 const double* __restrict y) {
@@ -128,10 +163,27 @@ SHEARJAM_MULTIVERSION std::size_t count_outside(std::size_t n, double L, const d
 
 } // namespace
 
-void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample,
-                Sampler* sampler) {
+void Heun::wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g) {
   const std::size_t np = p.size();
-  first_stage(p, box, nl, n, sample, sampler);
+  const double L = box.L;
+  if (count_outside(np, L, p.x.data(), p.y.data()) == 0) return;
+  for (std::size_t i = 0; i < np; ++i) {
+    double x = p.x[i], y = p.y[i];
+    if (y < 0.0 || y >= L || x < 0.0 || x >= L) {
+      const Box::Shift sh = box.wrap(x, y);
+      nl.on_wrap(i, sh.ny, sh.nx, box, g);
+      p.x[i] = x;
+      p.y[i] = y;
+    }
+  }
+}
+
+void Heun::finish(Particles& p, Box& box, NeighborList& nl, std::int64_t n) {
+  if (!shear_) {
+    finish_compression(p, box, nl, n);
+    return;
+  }
+  const std::size_t np = p.size();
   for_chunks(np, threads_, [&](std::size_t b, std::size_t e) {
     predict(e - b, dt_, p.x.data() + b, x0_.data() + b, vx1_.data() + b);
     predict(e - b, dt_, p.y.data() + b, y0_.data() + b, vy1_.data() + b);
@@ -144,7 +196,7 @@ void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample
   check_crossed(n);
   overdamped_velocities(p, mob_, f_, rate_at(n + 1), vx2_.data(), vy2_.data(), w2_.data(),
                         threads_);
-  const double h = 0.5 * dt_, L = box.L;
+  const double h = 0.5 * dt_;
   const std::int64_t nonfinite =
       count_chunks(np, threads_, [&](std::size_t b, std::size_t e) {
         const std::size_t m = e - b;
@@ -155,21 +207,42 @@ void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample
                        w2_.data() + b);
         return static_cast<std::int64_t>(bad);
       });
-  // wrap the (rare) particles that left the primary cell
-  if (count_outside(np, L, p.x.data(), p.y.data()) > 0) {
-    for (std::size_t i = 0; i < np; ++i) {
-      double x = p.x[i], y = p.y[i];
-      if (y < 0.0 || y >= L || x < 0.0 || x >= L) {
-        const Box::Shift sh = box.wrap(x, y);
-        nl.on_wrap(i, sh.ny, sh.nx, box, g1);
-        p.x[i] = x;
-        p.y[i] = y;
-      }
-    }
-  }
+  wrap_outside(p, box, nl, g1); // the (rare) particles that left the primary cell
   if (nonfinite > 0)
     throw BlowUp(fmt::format("non-finite position or angle after step {}, strain {:.6f}", n,
                              strain_at(n + 1)),
+                 n, strain_at(n + 1));
+}
+
+void Heun::finish_compression(Particles& p, Box& box, NeighborList& nl, std::int64_t n) {
+  const std::size_t np = p.size();
+  const double L1 = box_length_at(n + 1), lambda = L1 / box.L;
+  for_chunks(np, threads_, [&](std::size_t b, std::size_t e) {
+    predict_scaled(e - b, dt_, lambda, p.x.data() + b, x0_.data() + b, vx1_.data() + b);
+    predict_scaled(e - b, dt_, lambda, p.y.data() + b, y0_.data() + b, vy1_.data() + b);
+    predict(e - b, dt_, p.theta.data() + b, th0_.data() + b, w1_.data() + b);
+  });
+  box.L = L1;
+  const double g = box_strain_at(n + 1);
+  nl.update(p, box, g);
+  compute_forces(p, box, nl, f_, tot_, false);
+  check_crossed(n);
+  overdamped_velocities(p, mob_, f_, 0.0, vx2_.data(), vy2_.data(), w2_.data(), threads_);
+  const double h = 0.5 * dt_;
+  const std::int64_t nonfinite =
+      count_chunks(np, threads_, [&](std::size_t b, std::size_t e) {
+        const std::size_t m = e - b;
+        std::size_t bad = correct_scaled(m, h, lambda, p.x.data() + b, x0_.data() + b,
+                                         vx1_.data() + b, vx2_.data() + b);
+        bad += correct_scaled(m, h, lambda, p.y.data() + b, y0_.data() + b, vy1_.data() + b,
+                              vy2_.data() + b);
+        bad += correct(m, h, p.theta.data() + b, th0_.data() + b, w1_.data() + b,
+                       w2_.data() + b);
+        return static_cast<std::int64_t>(bad);
+      });
+  wrap_outside(p, box, nl, g);
+  if (nonfinite > 0)
+    throw BlowUp(fmt::format("non-finite position or angle after step {} of the compression", n),
                  n, strain_at(n + 1));
 }
 

@@ -53,13 +53,24 @@ bool NeighborList::valid(const Particles& p, double gamma_total) const {
          }) == 0;
 }
 
+bool NeighborList::valid_scaled(const Particles& p, double L) const {
+  const double lambda = L / L_ref_, shrink = std::max(0.0, 1.0 - lambda);
+  double eps = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double dx = p.x[i] - lambda * xr_[i], dy = p.y[i] - lambda * yr_[i];
+    eps = std::max(eps, std::sqrt(dx * dx + dy * dy) + p.a[i] * std::abs(p.theta[i] - thr_[i]));
+  }
+  return shrink * list_range(p) / lambda + 2.0 * eps < skin_;
+}
+
 void NeighborList::on_wrap(std::size_t i, double ny, double nx, const Box& box,
                            double gamma_total) {
   // The particle moved by S = (-ny gamma L - nx L, -ny L). Shift the reference by S mapped back
-  // through the affine shear since the build so the non-affine displacement is unchanged.
-  const double dg = gamma_total - gamma_ref_;
-  yr_[i] -= ny * box.L;
-  xr_[i] += -ny * box.gamma * box.L - nx * box.L + dg * ny * box.L;
+  // through the affine deformation since the build (shear dgamma, box side L_ref -> L) so the
+  // non-affine displacement is unchanged. (With L == L_ref, the shear case, L_ref is box.L.)
+  const double dg = gamma_total - gamma_ref_, L = L_ref_;
+  yr_[i] -= ny * L;
+  xr_[i] += -ny * box.gamma * L - nx * L + dg * ny * L;
 }
 
 void NeighborList::fill_first() {
@@ -85,6 +96,7 @@ void NeighborList::build(const Particles& p, const Box& box, double gamma_total)
   built_ = true;
   ++builds_;
   gamma_ref_ = gamma_total;
+  L_ref_ = box.L;
   xr_ = p.x;
   yr_ = p.y;
   thr_ = p.theta;

@@ -1,7 +1,8 @@
 #pragma once
 // Two-stage Heun integration of the overdamped equations of motion (paper Eq. 18-19) under
-// Lees-Edwards shear. The strain is a function of the integer step count (gamma = n rate dt),
-// never accumulated, so it carries no round-off drift and restarts reproduce it exactly.
+// Lees-Edwards shear, or under isotropic compression in box units (flow.hpp). The strain and
+// the box side are functions of the integer step count (gamma = n rate dt), never accumulated,
+// so they carry no round-off drift and restarts reproduce them exactly.
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -60,8 +61,19 @@ public:
   // Advances from step n to n + 1. If sample is non-null, the first stage (the configuration at
   // step n, before the step) goes to the sampler, which fills it; without a sampler only the
   // stress, energy and order parameters are measured, no contact statistics. Throws BlowUp.
+  // Sampling needs a shear flow (the observables are those of simple shear).
   void step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample,
-            Sampler* sampler = nullptr);
+            Sampler* sampler = nullptr) {
+    begin(p, box, nl, n, sample, sampler);
+    finish(p, box, nl, n);
+  }
+  // The two halves of step(): begin() evaluates the configuration at step n (forces, totals(),
+  // the first-stage velocities; under compression the totals always, so that a caller can stop
+  // at the configuration where the pressure first passes a threshold), finish() completes the
+  // step to n + 1 and must follow begin(n) with the particles untouched.
+  void begin(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample = nullptr,
+             Sampler* sampler = nullptr);
+  void finish(Particles& p, Box& box, NeighborList& nl, std::int64_t n);
 
   // Evaluates observables of the current configuration (step n) without advancing.
   void sample_only(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample& sample,
@@ -74,9 +86,14 @@ public:
   // Total Lees-Edwards strain of the box after n steps: the run's strain plus the offset of a
   // configuration the run started from (0 for a random start). Sets box.gamma and the
   // neighbour-list bookkeeping.
-  double box_strain_at(std::int64_t n) const { return gamma0_ + strain_at(n); }
+  double box_strain_at(std::int64_t n) const {
+    return gamma0_ + flow_shear_strain(flow_, n, dt_);
+  }
   void set_box_strain_origin(double gamma0) { gamma0_ = gamma0; }
   double box_strain_origin() const { return gamma0_; }
+  // Box side at step 0 (needed by flows that deform the box) and after n steps.
+  void set_box_length_origin(double L0) { L0_ = L0; }
+  double box_length_at(std::int64_t n) const { return L0_ * flow_box_scale(flow_, n, dt_); }
   double dt() const { return dt_; }
   // Threads of the step (>= 1; the results do not depend on it, parallel.hpp).
   void set_threads(int t) {
@@ -89,14 +106,16 @@ public:
   const ForceTotals& totals() const { return tot_; }
 
 private:
-  void first_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample,
-                   Sampler* sampler);
   void check_crossed(std::int64_t n) const;
+  void finish_compression(Particles& p, Box& box, NeighborList& nl, std::int64_t n);
+  void wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g);
 
   double dt_;
   Flow flow_;
   double rate_scale_; // normalises the sampled rotation rate (flow_rate_scale)
   double gamma0_ = 0.0;
+  double L0_ = 0.0; // box side at step 0 (compression)
+  bool shear_;      // flow_is_shear(flow_)
   int threads_ = 1;
   Mobility mob_;
   ForceField f_;

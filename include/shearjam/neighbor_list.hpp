@@ -7,6 +7,11 @@
 // where dgamma is the strain since the build: every spine point of i is then within eps_i of
 // where the affine shear would have carried it, and affine shear shrinks a distance D by at
 // most |dgamma| D. So no pair outside the list can come into contact before a rebuild.
+// A box whose side changed since the build (isotropic compression, lambda = L / L_ref) uses
+//   shrink range / lambda + 2 max_i eps_i < skin,  shrink = max(0, 1 - lambda),
+//   eps_i = |r_i - lambda r_ref,i| + a_i |dtheta_i|:
+// a pair's centre separation changed by at most shrink |D_ref| + |delta_i| + |delta_j|, a pair
+// that can touch now had |D_ref| <= range / lambda, and the spines turned by a_i |dtheta_i|.
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -33,9 +38,13 @@ public:
   // applied to the particle when wrapping it into the box (ny rows in y, nx periods in x).
   void on_wrap(std::size_t i, double ny, double nx, const Box& box, double gamma_total);
 
+  // The same for a box of side L != the side at the build (no Lees-Edwards strain since then).
+  bool valid_scaled(const Particles& p, double L) const;
+
   // Ensures validity, rebuilding if needed; returns true if it rebuilt.
   bool update(const Particles& p, const Box& box, double gamma_total) {
-    if (built_ && valid(p, gamma_total)) return false;
+    if (built_ && (box.L == L_ref_ ? valid(p, gamma_total) : valid_scaled(p, box.L)))
+      return false;
     build(p, box, gamma_total);
     return true;
   }
@@ -68,8 +77,11 @@ public:
     double gamma_ref = 0.0, dmax = 0.0;
     std::vector<double> xr, yr, thr;
     std::vector<std::int32_t> start, nbr;
+    double L_ref = 0.0; // box side at the build (not in checkpoints: their box is fixed)
   };
-  State state() const { return {built_, builds_, gamma_ref_, dmax_, xr_, yr_, thr_, start_, nbr_}; }
+  State state() const {
+    return {built_, builds_, gamma_ref_, dmax_, xr_, yr_, thr_, start_, nbr_, L_ref_};
+  }
   // Restores a saved state; the particle count must match the arrays.
   void restore(State s) {
     built_ = s.built;
@@ -81,6 +93,7 @@ public:
     thr_ = std::move(s.thr);
     start_ = std::move(s.start);
     nbr_ = std::move(s.nbr);
+    L_ref_ = s.L_ref;
     fill_first();
   }
 
@@ -92,6 +105,7 @@ private:
   bool built_ = false;
   std::uint64_t builds_ = 0;
   double gamma_ref_ = 0.0;
+  double L_ref_ = 0.0;                // box side at build
   double dmax_ = 0.0;                 // largest R_i + R_j
   std::vector<double> xr_, yr_, thr_; // reference state at build
   std::vector<std::int32_t> start_, nbr_;

@@ -32,3 +32,21 @@ TEST(Flow, OscillatoryClosedFormAndPeriodicity) {
   const std::int64_t cycles = 1'000'000, per = 25'000;
   EXPECT_NEAR(flow_strain(f, n + cycles * per, dt), flow_strain(f, n, dt), 1e-9);
 }
+
+// Isotropic compression: Hencky strain rate t, box side exp(-rate t) from the step count, no
+// Lees-Edwards strain; the flow is not a shear.
+TEST(Flow, CompressionBoxAndStrain) {
+  const Flow f = IsotropicCompression{2e-4};
+  EXPECT_FALSE(flow_is_shear(f));
+  EXPECT_TRUE(flow_is_shear(Flow{SteadyShear{1e-4}}));
+  EXPECT_TRUE(flow_is_shear(Flow{OscillatoryShear{0.1, 100.0}}));
+  for (std::int64_t n : {0LL, 1LL, 5000LL, 123456LL}) {
+    const double t = static_cast<double>(n) * 0.02;
+    EXPECT_EQ(flow_strain(f, n, 0.02), static_cast<double>(n) * 2e-4 * 0.02);
+    EXPECT_EQ(flow_shear_strain(f, n, 0.02), 0.0);
+    EXPECT_NEAR(flow_box_scale(f, n, 0.02), std::exp(-2e-4 * t), 1e-15);
+    EXPECT_EQ(flow_rate(f, n, 0.02), 2e-4);
+  }
+  EXPECT_EQ(flow_box_scale(Flow{SteadyShear{1e-4}}, 1000, 0.02), 1.0);
+  EXPECT_EQ(flow_shear_strain(Flow{SteadyShear{1e-4}}, 1000, 0.02), 1000 * 1e-4 * 0.02);
+}

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "reference.hpp"
+#include "shearjam/compression.hpp"
 #include "sheared_state.hpp"
 
 using namespace shearjam;
@@ -122,4 +123,70 @@ TEST(ForcePaths, CrossedSpinesAreReportedByBoth) {
       EXPECT_EQ(tot.crossed_j, 1);
     }
   }
+}
+
+// The neighbour list under isotropic compression (the box shrinking every step, validity by
+// NeighborList::valid_scaled): at every 5th of 250 Heun steps compressing phi 0.45 -> 0.74
+// (rate 5e-2, the jam "rate" protocol's flow, fast, so that the affine shrink and not the
+// non-affine motion decides the rebuilds: without its shrink term the list misses contacts of
+// the rods, checked)
+// the listed contacts are exactly the O(N^2) reference's and the forces agree to 1e-10 of the
+// largest, with the list reused in between.
+class CompressionVsAllPairs : public ::testing::TestWithParam<double> {};
+
+TEST_P(CompressionVsAllPairs, ManySteps) {
+  const double alpha = GetParam();
+  System s = testing_support::sheared(256, alpha, 0.45, 1e-3, 200);
+  const double rate = 5e-2;
+  const std::int64_t steps = 250;
+  Heun heun(s.config.integrator.dt, Flow{IsotropicCompression{rate}}, s.particles);
+  heun.set_box_length_origin(s.box.L);
+  s.box.gamma = 0.0;
+  s.nlist.invalidate();
+  const auto builds0 = s.nlist.builds();
+  std::vector<ContactRecord> rec;
+  int checks = 0;
+  for (std::int64_t k = 0; k <= steps; ++k) {
+    heun.begin(s.particles, s.box, s.nlist, k);
+    if (k % 5 == 0) {
+      ForceField f;
+      f.resize(s.particles.size());
+      ForceTotals tot;
+      compute_forces(s.particles, s.box, s.nlist, f, tot, true, &rec);
+      const ref::AllPairs r = ref::all_pairs(s.particles, s.box);
+      ASSERT_EQ(rec.size(), r.contacts.size()) << "step " << k;
+      for (const auto& c : rec) ASSERT_NE(r.contacts.find({c.i, c.j}), r.contacts.end());
+      double scale = 0.0;
+      for (std::size_t i = 0; i < f.fx.size(); ++i)
+        scale = std::max({scale, std::abs(r.fx[i]), std::abs(r.fy[i]), std::abs(r.tau[i])});
+      ASSERT_GT(scale, 0.0);
+      const ForceField& hf = heun.forces(); // the forces the step itself uses
+      for (std::size_t i = 0; i < f.fx.size(); ++i) {
+        EXPECT_NEAR(hf.fx[i], r.fx[i], 1e-10 * scale);
+        EXPECT_NEAR(hf.fy[i], r.fy[i], 1e-10 * scale);
+        EXPECT_NEAR(hf.tau[i], r.tau[i], 1e-10 * scale);
+      }
+      ++checks;
+    }
+    heun.finish(s.particles, s.box, s.nlist, k);
+  }
+  EXPECT_EQ(checks, 51);
+  EXPECT_NEAR(phi_of(s.particles, s.box.L), 0.45 * std::exp(2 * rate * 0.02 * (steps + 1)), 1e-12);
+  const auto builds = s.nlist.builds() - builds0;
+  EXPECT_GT(builds, 1u);
+  EXPECT_LT(builds, static_cast<std::uint64_t>(steps)); // reused between rebuilds
+}
+
+INSTANTIATE_TEST_SUITE_P(Alphas, CompressionVsAllPairs, ::testing::Values(0.0, 1.0, 4.0));
+
+// The observables are those of simple shear: a compression step refuses to sample, and it
+// needs the starting box side.
+TEST(CompressionFlow, RefusesSamplingAndAMissingBoxOrigin) {
+  System s = testing_support::sheared(64, 1.0, 0.5, 1e-3, 0);
+  Heun heun(0.02, Flow{IsotropicCompression{1e-3}}, s.particles);
+  Sample smp;
+  EXPECT_THROW(heun.begin(s.particles, s.box, s.nlist, 0), std::logic_error);
+  heun.set_box_length_origin(s.box.L);
+  EXPECT_THROW(heun.begin(s.particles, s.box, s.nlist, 0, &smp), std::logic_error);
+  EXPECT_NO_THROW(heun.step(s.particles, s.box, s.nlist, 0, nullptr));
 }
