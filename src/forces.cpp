@@ -93,10 +93,8 @@ SHEARJAM_MULTIVERSION void disk_loop(const Particles& p, const Box& box, const N
       const double r2 = dx * dx + dy * dy;
       // Branch-free: about half the listed pairs touch, so a branch here mispredicts often.
       // Coincident centres (r = 0) have no defined normal and are reported as a blow-up.
-      // One division: inv = 1/(dij r); overlap = 1 - r/dij = 1 - r^2 inv; |F|/r = overlap inv.
-      const double inv = 1.0 / (dij * std::max(std::sqrt(r2), 1e-300));
-      const double overlap = std::max(0.0, 1.0 - r2 * inv);
-      const double c = overlap * inv;
+      const HarmonicContact h = harmonic_contact(r2, std::max(std::sqrt(r2), 1e-300), dij);
+      const double overlap = h.overlap, c = h.c;
       const double gx = c * dx, gy = c * dy;
       fxi += gx;
       fyi += gy;
@@ -112,7 +110,7 @@ SHEARJAM_MULTIVERSION void disk_loop(const Particles& p, const Box& box, const N
       vir[1] += dx * gy;
       vir[2] += dy * gx;
       vir[3] += dy * gy;
-      energy += 0.5 * overlap * overlap;
+      energy += h.energy();
       contacts += overlap > 0.0;
       if (rec && overlap > 0.0)
         rec->push_back(

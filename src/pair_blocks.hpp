@@ -30,9 +30,7 @@ disk_block(std::size_t m, const std::int32_t* __restrict I, const std::int32_t* 
     double dx = x[i] - x[j], dy = y[i] - y[j];
     Box::minimum_image(dx, dy, L, inv_L, gL);
     const double r2 = dx * dx + dy * dy;
-    const double inv = 1.0 / ((R[i] + R[j]) * std::max(std::sqrt(r2), 1e-300));
-    const double overlap = std::max(0.0, 1.0 - r2 * inv);
-    const double c = overlap * inv;
+    const double c = harmonic_contact(r2, std::max(std::sqrt(r2), 1e-300), R[i] + R[j]).c;
     gx[q] = c * dx;
     gy[q] = c * dy;
     coincident += r2 == 0.0;
@@ -118,9 +116,7 @@ rod_block(int m, double L, double inv_L, double gL, double* __restrict bdx, doub
         ((pp * pm < 0.0 ? 1.0 : 0.0) * (qp * qm < 0.0 ? 1.0 : 0.0)) + (r2 == 0.0 ? 1.0 : 0.0);
     const double touch = r2 < dij * dij ? 1.0 : 0.0;
     const double special = crossed + (std::abs(sn) <= kParallelTolerance ? 1.0 : 0.0);
-    const double r = std::sqrt(std::max(r2, 1e-300));
-    const double inv = 1.0 / (dij * r);
-    const double c = touch * ((1.0 - r2 * inv) * inv);
+    const double c = touch * harmonic_contact(r2, std::sqrt(std::max(r2, 1e-300)), dij).c;
     const double gx = c * (dx + gs * uix - gt * ujx);
     const double gy = c * (dy + gs * uiy - gt * ujy);
     bfx[q] = gx;

@@ -1,6 +1,7 @@
 #pragma once
 // One-sided harmonic contact between two spherocylinders (paper Eq. 4, 5, 7).
 // Units: k_e = 1 (energy), lengths in 2R_s, forces in k_e / (2R_s).
+#include "shearjam/contact_law.hpp"
 #include "shearjam/geometry.hpp"
 
 namespace shearjam {
@@ -42,16 +43,14 @@ inline PairForce pair_force(Vec2 d, Vec2 ui, double ai, double Ri, Vec2 uj, doub
   p.r = std::sqrt(g.r2);
   p.s = g.s;
   p.t = g.t;
-  // One division: with inv = 1/(dij r), overlap 1 - r/dij = 1 - r^2 inv and
-  // F = (overlap/dij) (P_i - P_j)/r = overlap inv (P_i - P_j).
-  const double inv = 1.0 / (dij * p.r);
-  const double overlap = 1.0 - g.r2 * inv;
-  const double c = overlap * inv;
+  // F = c (P_i - P_j), the contact law of contact_law.hpp
+  const HarmonicContact h = harmonic_contact(g.r2, p.r, dij);
+  const double c = h.c;
   p.fx = c * (d.x + g.s * ui.x - g.t * uj.x);
   p.fy = c * (d.y + g.s * ui.y - g.t * uj.y);
   p.tau_i = g.s * cross2(ui.x, ui.y, p.fx, p.fy);
   p.tau_j = -g.t * cross2(uj.x, uj.y, p.fx, p.fy);
-  p.energy = 0.5 * overlap * overlap;
+  p.energy = h.energy();
   return p;
 }
 

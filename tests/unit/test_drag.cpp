@@ -154,6 +154,8 @@ TEST(DragGeneral, IsolatedRodInPureShearAlignsWithExtension) {
     }
     const double expect = pure ? std::atan(std::tan(th0) * std::exp(-2.0 * e * rate * T)) : th0;
     EXPECT_NEAR(th, expect, 1e-10);
-    if (pure) EXPECT_LT(std::abs(th), 0.05); // on the extension axis after rate t = 3
+    if (pure) {
+      EXPECT_LT(std::abs(th), 0.05); // on the extension axis after rate t = 3
+    }
   }
 }
