@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fmt/format.h>
 #include <fstream>
@@ -85,10 +86,11 @@ std::string base_state(const Shape& s, long N, const fs::path& src, const fs::pa
   return f.string();
 }
 
-// k x k Lees-Edwards copies of a frame, each species shuffled (seeded: the same every time).
+// k x k Lees-Edwards copies of a frame, each species shuffled (seeded: the same every time),
+// then, from kRowOrderMin particles, numbered along the Hilbert curve.
 std::string tiled(const std::string& base, int k, const fs::path& cache, const std::string& tag,
                   const Shape& shape) {
-  const fs::path f = cache / fmt::format("{}-x{}-v2.gsd", tag, k);
+  const fs::path f = cache / fmt::format("{}-x{}-v3.gsd", tag, k);
   if (fs::exists(f)) return f.string();
   const GsdFrame b = read_gsd_frame(base);
   const std::size_t n0 = b.x.size(), half = n0 / 2;
@@ -114,7 +116,8 @@ std::string tiled(const std::string& base, int k, const fs::path& cache, const s
   if (static_cast<std::int64_t>(n) >= kRowOrderMin) {
     Particles p = make_bidisperse(n, shape.alpha, 1.4);
     p.x = t.x, p.y = t.y, p.theta = t.theta;
-    order_by_rows(p, NeighborList(default_skin(shape.alpha)).list_range(p));
+    // the order a long run keeps (System renumbers along the curve, reorder.hpp)
+    order_along_curve(p, NeighborList(default_skin(shape.alpha)).list_range(p), t.L);
     t.x = p.x, t.y = p.y, t.theta = p.theta;
   }
   write_gsd_snapshot(f.string(), t);
@@ -168,15 +171,20 @@ Result measure(const Config& c, int threads, int repeats, double min_seconds) {
 
 int main(int argc, char** argv) {
   bool quick = false;
-  std::string json_out = "bench-runs.json";
+  std::string json_out = "bench-runs.json", only_shape;
+  long only_n = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick")
       quick = true;
     else if (a == "--json" && i + 1 < argc)
       json_out = argv[++i];
+    else if (a == "--shape" && i + 1 < argc)
+      only_shape = argv[++i];
+    else if (a == "--N" && i + 1 < argc)
+      only_n = std::atol(argv[++i]);
     else {
-      std::fprintf(stderr, "usage: shearjam_bench_runs [--quick] [--json FILE]\n");
+      std::fprintf(stderr, "usage: shearjam_bench_runs [--quick] [--json FILE] [--shape NAME] [--N N]\n");
       return 2;
     }
   }
@@ -209,6 +217,9 @@ int main(int argc, char** argv) {
               "| pairs/particle | steps/rebuild |\n|---|---|---|---|---|---|---|---|---|\n");
   double serial = 0.0;
   for (const Row& r : rows) {
+    // --shape / --N: one family of rows only (A/B of one size, profiles)
+    if ((!only_shape.empty() && only_shape != r.shape->name) || (only_n > 0 && only_n != r.N))
+      continue;
     const long base_n = r.N == 256 ? 256 : 1024;
     std::string from = base_state(*r.shape, base_n, src, cache);
     if (r.N > 1024) {

@@ -144,10 +144,11 @@ std::string encode(const RunState& s) {
   w.put(s.angles.samples);
   w.put_vec(s.angles.sums);
   w.put_vec(s.angles.counts);
+  w.put_vec(p.tag); // version 3
   return std::move(w.bytes());
 }
 
-RunState decode(const char* data, std::size_t n, const std::string& path) {
+RunState decode(const char* data, std::size_t n, const std::string& path, std::uint32_t version) {
   Reader r(data, n, path);
   RunState s;
   s.config_toml = r.get_str();
@@ -182,6 +183,7 @@ RunState decode(const char* data, std::size_t n, const std::string& path) {
   s.angles.samples = r.get<std::uint64_t>();
   s.angles.sums = r.get_vec<double>();
   s.angles.counts = r.get_vec<std::uint64_t>();
+  if (version >= 3) p.tag = r.get_vec<std::int32_t>();
   if (!r.done()) r.fail();
   if (s.angles.sums.size() != s.angles.counts.size() * s.angles.width) r.fail();
   // Structural consistency: every per-particle array has N entries, the pair list is sound.
@@ -189,6 +191,14 @@ RunState decode(const char* data, std::size_t n, const std::string& path) {
   for (const auto* v : {&p.y, &p.theta, &p.R, &p.a, &p.area, &p.I, &p.dI})
     if (v->size() != np) r.fail();
   if (p.type.size() != np || s.step < 0 || !(s.L > 0.0)) r.fail();
+  if (!p.tag.empty()) { // a permutation of 0 .. N-1
+    if (p.tag.size() != np) r.fail();
+    std::vector<char> seen(np, 0);
+    for (auto tg : p.tag) {
+      if (tg < 0 || static_cast<std::size_t>(tg) >= np || seen[static_cast<std::size_t>(tg)]) r.fail();
+      seen[static_cast<std::size_t>(tg)] = 1;
+    }
+  }
   if (nl.built) {
     if (nl.xr.size() != np || nl.yr.size() != np || nl.thr.size() != np || nl.start.size() != np + 1 ||
         nl.start.front() != 0 || static_cast<std::size_t>(nl.start.back()) != nl.nbr.size())
@@ -256,9 +266,9 @@ RunState load_checkpoint(const std::string& path) {
   std::memcpy(&version, &file[8], 4);
   std::memcpy(&crc, &file[12], 4);
   std::memcpy(&size, &file[16], 8);
-  if (version != kCheckpointVersion)
+  if (version != kCheckpointVersion && version != 2)
     throw CheckpointError(fmt::format("checkpoint {}: format version {}, this shearjam reads "
-                                      "version {} (refused)",
+                                      "versions 2 and {} (refused)",
                                       path, version, kCheckpointVersion));
   if (size != file.size() - kHeader)
     throw CheckpointError(fmt::format("checkpoint {}: truncated or padded ({} payload bytes, "
@@ -268,7 +278,7 @@ RunState load_checkpoint(const std::string& path) {
     throw CheckpointError(fmt::format("checkpoint {}: checksum mismatch, the file is corrupt "
                                       "(refused)",
                                       path));
-  return decode(file.data() + kHeader, size, path);
+  return decode(file.data() + kHeader, size, path, version);
 }
 
 } // namespace shearjam

@@ -121,6 +121,14 @@ GsdFrame make_frame(const Particles& p, const Box& box, std::uint64_t step, doub
   f.y = p.y;
   f.theta = p.theta;
   f.type = p.type;
+  if (!p.tag.empty()) // renumbered in memory (reorder.hpp): each particle back at its index
+    for (std::size_t k = 0; k < p.size(); ++k) {
+      const auto t = static_cast<std::size_t>(p.tag[k]);
+      f.x[t] = p.x[k];
+      f.y[t] = p.y[k];
+      f.theta[t] = p.theta[k];
+      f.type[t] = p.type[k];
+    }
   for (std::size_t i = 0; i < p.size(); ++i) {
     const std::size_t t = p.type[i];
     if (t >= f.type_R.size()) {

@@ -97,6 +97,14 @@ System::System(const Config& c, const RunState& s, double skin)
   box.gamma = s.gamma;
   heun.set_box_strain_origin(s.box_strain_origin);
   nlist.restore(s.nlist);
+  reorder_epoch_ = nlist.builds() / kReorderEvery;
+}
+
+void System::reorder() {
+  reorder_epoch_ = nlist.builds() / kReorderEvery;
+  if (static_cast<std::int64_t>(particles.size()) < reorder_min) return;
+  order_along_curve(particles, nlist.list_range(particles), box.L);
+  nlist.invalidate(); // the next step rebuilds for the new numbering
 }
 
 RunState System::state() const {

@@ -21,6 +21,7 @@ add_executable(shearjam_unit_tests
   unit/test_fire.cpp
   unit/test_flow.cpp
   unit/test_threads.cpp
+  unit/test_reorder.cpp
 )
 target_include_directories(shearjam_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(shearjam_unit_tests PRIVATE

@@ -23,7 +23,9 @@ class CheckpointError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-inline constexpr std::uint32_t kCheckpointVersion = 2; // 2: contact statistics
+// 2: contact statistics; 3: particle tags (reorder.hpp). Version 2 files are still read (tags
+// empty: the identity).
+inline constexpr std::uint32_t kCheckpointVersion = 3;
 
 struct RunState {
   std::string config_toml;  // resolved configuration of the run (to_toml)

@@ -16,6 +16,9 @@ struct Particles {
   std::vector<double> I;        // inertia sum per unit area (Eq. 72)
   std::vector<double> dI;       // inertia difference per unit area (Eq. 73)
   std::vector<std::uint8_t> type; // 0 = small, 1 = big
+  // Output index of each particle when large systems are renumbered in memory (reorder.hpp):
+  // particle k is particle tag[k] of every file written. Empty: the identity.
+  std::vector<std::int32_t> tag;
 
   std::size_t size() const { return x.size(); }
   void resize(std::size_t n);

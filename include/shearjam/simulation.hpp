@@ -12,6 +12,7 @@
 #include "shearjam/neighbor_list.hpp"
 #include "shearjam/observables.hpp"
 #include "shearjam/particles.hpp"
+#include "shearjam/reorder.hpp"
 
 namespace shearjam {
 
@@ -30,6 +31,9 @@ struct System {
   Heun heun;
   Sampler sampler; // contact statistics of the sampled configurations, binned for system.alpha
   std::int64_t step = 0;
+  // Systems of at least this many particles are renumbered along a Hilbert curve every
+  // kReorderEvery-th list rebuild (reorder.hpp; tests lower it). Set before the first step.
+  std::int64_t reorder_min = kReorderMin;
 
   // Builds the system and its starting configuration: random placement (seeded), or with
   // init.from the last frame of that GSD file (its Lees-Edwards offset included). Throws
@@ -48,7 +52,10 @@ struct System {
     heun.set_threads(t);
     nlist.set_threads(t);
   }
-  void advance(Sample* sample) { heun.step(particles, box, nlist, step++, sample, &sampler); }
+  void advance(Sample* sample) {
+    heun.step(particles, box, nlist, step++, sample, &sampler);
+    if (nlist.builds() / kReorderEvery != reorder_epoch_) reorder();
+  }
   // Samples the current configuration without advancing.
   void sample_now(Sample& out) { heun.sample_only(particles, box, nlist, step, out, &sampler); }
 
@@ -57,6 +64,13 @@ struct System {
   // steps.
   void advance_sampled(std::int64_t end, std::int64_t every, std::vector<Sample>& out,
                        const std::function<void(const System&)>& on_progress = {});
+
+private:
+  // After a step whose rebuild completed a multiple of kReorderEvery: renumber (large systems)
+  // and invalidate the list. At every step boundary reorder_epoch_ == builds / kReorderEvery,
+  // so a restored system continues the same sequence.
+  void reorder();
+  std::uint64_t reorder_epoch_ = 0;
 };
 
 // Steps for a strain interval: round(strain / (rate dt)), at least 1.

@@ -3,10 +3,12 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <zlib.h>
 
 #include "sheared_state.hpp"
 #include "tmp_dir.hpp"
 #include "shearjam/checkpoint.hpp"
+#include "shearjam/reorder.hpp"
 #include "shearjam/simulation.hpp"
 
 using namespace shearjam;
@@ -26,6 +28,7 @@ RunState some_state() {
     s.advance(&st.samples.back());
   }
   st.trajectory = {3, 12345, 1280, 256, 45};
+  order_along_curve(st.particles, 3.0, st.L); // tags, as a renumbered large system has them
   st.wall_seconds = 12.5;
   return st;
 }
@@ -43,6 +46,7 @@ void expect_same(const RunState& a, const RunState& b) {
   EXPECT_EQ(a.particles.I, b.particles.I);
   EXPECT_EQ(a.particles.dI, b.particles.dI);
   EXPECT_EQ(a.particles.type, b.particles.type);
+  EXPECT_EQ(a.particles.tag, b.particles.tag);
   EXPECT_EQ(a.L, b.L);
   EXPECT_EQ(a.gamma, b.gamma);
   EXPECT_EQ(a.nlist.built, b.nlist.built);
@@ -97,6 +101,52 @@ TEST(Checkpoint, ContinuationIsBitForBit) {
   EXPECT_EQ(a.box.gamma, b.box.gamma);
   EXPECT_EQ(a.nlist.builds(), b.nlist.builds());
   EXPECT_GT(a.nlist.builds(), 2u); // the window includes rebuilds
+}
+
+// The same with the Hilbert renumbering of large systems switched on for these 128 particles
+// (reorder.hpp): renumberings inside the window, checkpointed in the middle of the sequence
+// (the tags travel in the file), and the continuation is still bit for bit.
+TEST(Checkpoint, ContinuationWithRenumberingIsBitForBit) {
+  TmpDir d;
+  System a = testing_support::sheared(128, 4.0, 0.85, 1e-3, 0, 0.45);
+  a.reorder_min = 0;
+  for (int k = 0; k < 3000; ++k) a.advance(nullptr);
+  ASSERT_FALSE(a.particles.tag.empty()) << "no renumbering before the checkpoint";
+  const Config c = a.config;
+  save_checkpoint(d.file("c.bin"), a.state());
+  const std::vector<std::int32_t> tag0 = a.particles.tag;
+  const auto builds0 = a.nlist.builds();
+  for (int k = 0; k < 6000; ++k) a.advance(nullptr);
+  EXPECT_GE(a.nlist.builds() - builds0, kReorderEvery + 1); // renumbered again in the window
+  EXPECT_NE(a.particles.tag, tag0);
+  System b(c, load_checkpoint(d.file("c.bin")));
+  b.reorder_min = 0;
+  for (int k = 0; k < 6000; ++k) b.advance(nullptr);
+  EXPECT_EQ(a.particles.x, b.particles.x);
+  EXPECT_EQ(a.particles.y, b.particles.y);
+  EXPECT_EQ(a.particles.theta, b.particles.theta);
+  EXPECT_EQ(a.particles.tag, b.particles.tag);
+  EXPECT_EQ(a.nlist.builds(), b.nlist.builds());
+}
+
+// A version-2 checkpoint (before tags) is still read, as the identity numbering.
+TEST(Checkpoint, ReadsVersion2) {
+  TmpDir d;
+  RunState st = some_state();
+  st.particles.tag.clear();
+  save_checkpoint(d.file("c.bin"), st);
+  std::string f = slurp(d.file("c.bin"));
+  // drop the (empty) tag vector, the last 8 payload bytes, and rewrite the header
+  f.resize(f.size() - 8);
+  const std::uint32_t v2 = 2;
+  const std::uint64_t size = f.size() - 24;
+  std::memcpy(&f[8], &v2, 4);
+  std::memcpy(&f[16], &size, 8);
+  const auto crc = static_cast<std::uint32_t>(
+      crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(f.data() + 24), static_cast<uInt>(size)));
+  std::memcpy(&f[12], &crc, 4);
+  spit(d.file("v2.bin"), f);
+  expect_same(st, load_checkpoint(d.file("v2.bin")));
 }
 
 TEST(Checkpoint, KeepsThePreviousOne) {

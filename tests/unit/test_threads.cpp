@@ -1,8 +1,8 @@
 // Threads change no bit: whole Heun runs on 1, 2 and 3 threads end in identical states
 // (positions, angles, list rebuilds) and identical samples. N = 9000, above kParallelMin = 8192,
 // so that every threaded loop really splits (36 chunks of 256 particles, an odd last one), with
-// list rebuilds, sampled steps, particles wrapping through the Lees-Edwards boundary and a
-// reset of the offset during the run.
+// list rebuilds, Hilbert renumberings (N >= kReorderMin), sampled steps, particles wrapping
+// through the Lees-Edwards boundary and a reset of the offset during the run.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -22,6 +22,7 @@ namespace {
 struct Outcome {
   std::vector<double> x, y, theta;
   std::uint64_t builds = 0;
+  std::vector<std::int32_t> tag;
   std::vector<Sample> samples;
 };
 
@@ -42,6 +43,7 @@ Outcome run_on(int threads, double alpha, double phi) {
   o.y = s.particles.y;
   o.theta = s.particles.theta;
   o.builds = s.nlist.builds();
+  o.tag = s.particles.tag;
   return o;
 }
 
@@ -58,12 +60,14 @@ TEST_P(ThreadsChangeNoBit, WholeRun) {
   const double phi = alpha == 0.0 ? 0.84 : 0.90;
   const Outcome one = run_on(1, alpha, phi);
   EXPECT_GT(one.builds, 2u); // rebuilds happened inside the run
+  EXPECT_FALSE(one.tag.empty()); // and Hilbert renumberings (reorder.hpp)
   for (int threads : {2, 3}) {
     const Outcome t = run_on(threads, alpha, phi);
     EXPECT_TRUE(same_bits(t.x, one.x)) << threads << " threads";
     EXPECT_TRUE(same_bits(t.y, one.y)) << threads << " threads";
     EXPECT_TRUE(same_bits(t.theta, one.theta)) << threads << " threads";
     EXPECT_EQ(t.builds, one.builds);
+    EXPECT_EQ(t.tag, one.tag);
     ASSERT_EQ(t.samples.size(), one.samples.size());
     for (std::size_t k = 0; k < one.samples.size(); ++k) {
       EXPECT_EQ(std::memcmp(t.samples[k].p_el, one.samples[k].p_el, sizeof one.samples[k].p_el), 0);
