@@ -10,9 +10,10 @@
 //    strain 0.2) and cached in the cache directory.
 //  - N > 1024: k x k periodic copies of the N = 1024 state (an exact Lees-Edwards tiling: copy
 //    (m, n) sits at (x + m L + n gamma L, y + n L) in the box of side k L with the same
-//    offset), numbered as a run's own random start of that size would be: shuffled within
-//    each species below kRowOrderMin, along rows above (order_by_rows), so the benchmark pays
-//    the memory traffic a real run pays.
+//    offset), numbered as a long run of that size keeps its particles: shuffled within each
+//    species below kRowOrderMin, along the Hilbert curve above (System renumbers every 4th
+//    rebuild, reorder.hpp), so the benchmark pays the memory traffic a real run pays.
+//    --order rows|shuffled measure the other numberings (docs/performance.md).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -87,10 +88,12 @@ std::string base_state(const Shape& s, long N, const fs::path& src, const fs::pa
 }
 
 // k x k Lees-Edwards copies of a frame, each species shuffled (seeded: the same every time),
-// then, from kRowOrderMin particles, numbered along the Hilbert curve.
+// then, from kRowOrderMin particles, numbered by `order`: "curve" (the Hilbert order a long run
+// keeps, the default), "rows" (a random start's order_by_rows) or "shuffled" (left shuffled:
+// the order a long run without renumbering drifts towards).
 std::string tiled(const std::string& base, int k, const fs::path& cache, const std::string& tag,
-                  const Shape& shape) {
-  const fs::path f = cache / fmt::format("{}-x{}-v3.gsd", tag, k);
+                  const Shape& shape, const std::string& order) {
+  const fs::path f = cache / fmt::format("{}-x{}-v3-{}.gsd", tag, k, order);
   if (fs::exists(f)) return f.string();
   const GsdFrame b = read_gsd_frame(base);
   const std::size_t n0 = b.x.size(), half = n0 / 2;
@@ -116,8 +119,9 @@ std::string tiled(const std::string& base, int k, const fs::path& cache, const s
   if (static_cast<std::int64_t>(n) >= kRowOrderMin) {
     Particles p = make_bidisperse(n, shape.alpha, 1.4);
     p.x = t.x, p.y = t.y, p.theta = t.theta;
-    // the order a long run keeps (System renumbers along the curve, reorder.hpp)
-    order_along_curve(p, NeighborList(default_skin(shape.alpha)).list_range(p), t.L);
+    const double range = NeighborList(default_skin(shape.alpha)).list_range(p);
+    if (order == "curve") order_along_curve(p, range, t.L); // System's own, reorder.hpp
+    if (order == "rows") order_by_rows(p, range);
     t.x = p.x, t.y = p.y, t.theta = p.theta;
   }
   write_gsd_snapshot(f.string(), t);
@@ -171,7 +175,7 @@ Result measure(const Config& c, int threads, int repeats, double min_seconds) {
 
 int main(int argc, char** argv) {
   bool quick = false;
-  std::string json_out = "bench-runs.json", only_shape;
+  std::string json_out = "bench-runs.json", only_shape, order = "curve";
   long only_n = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -183,8 +187,13 @@ int main(int argc, char** argv) {
       only_shape = argv[++i];
     else if (a == "--N" && i + 1 < argc)
       only_n = std::atol(argv[++i]);
+    else if (a == "--order" && i + 1 < argc && (std::string(argv[i + 1]) == "curve" ||
+                                                 std::string(argv[i + 1]) == "rows" ||
+                                                 std::string(argv[i + 1]) == "shuffled"))
+      order = argv[++i];
     else {
-      std::fprintf(stderr, "usage: shearjam_bench_runs [--quick] [--json FILE] [--shape NAME] [--N N]\n");
+      std::fprintf(stderr, "usage: shearjam_bench_runs [--quick] [--json FILE] [--shape NAME] [--N N] "
+                           "[--order curve|rows|shuffled]\n");
       return 2;
     }
   }
@@ -225,7 +234,7 @@ int main(int argc, char** argv) {
     if (r.N > 1024) {
       int k = 1;
       while (1024L * k * k < r.N) ++k;
-      from = tiled(from, k, cache, fmt::format("{}-N1024", r.shape->name), *r.shape);
+      from = tiled(from, k, cache, fmt::format("{}-N1024", r.shape->name), *r.shape, order);
     }
     const Result m = measure(config_for(*r.shape, r.N, r.rate, from), r.threads, repeats, min_s);
     if (r.threads == 1) serial = m.steps_per_s;
