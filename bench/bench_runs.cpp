@@ -138,6 +138,11 @@ double resident_bytes() {
 struct Result {
   double steps_per_s, ns_per_particle_step, pairs_per_particle, steps_per_rebuild,
       bytes_per_particle;
+  std::int64_t steps_timed, rebuilds; // over the timed stretches
+  // "> steps" when the timed stretches saw no rebuild (large N: a few hundred steps)
+  std::string rebuild_text() const {
+    return rebuilds > 0 ? fmt::format("{:.0f}", steps_per_rebuild) : fmt::format("> {}", steps_timed);
+  }
 };
 
 // Steps per second of System::advance: warm-up, then `repeats` timed stretches of at least
@@ -167,8 +172,13 @@ Result measure(const Config& c, int threads, int repeats, double min_seconds) {
   const double med = rates[rates.size() / 2];
   const double N = static_cast<double>(c.system.N);
   const double rebuilds = static_cast<double>(s.nlist.builds() - builds0);
-  return {med, 1e9 / (med * N), static_cast<double>(s.nlist.pairs()) / N,
-          static_cast<double>(steps_total) / std::max(1.0, rebuilds), (rss1 - rss0) / N};
+  return {med,
+          1e9 / (med * N),
+          static_cast<double>(s.nlist.pairs()) / N,
+          static_cast<double>(steps_total) / std::max(1.0, rebuilds),
+          (rss1 - rss0) / N,
+          steps_total,
+          static_cast<std::int64_t>(rebuilds)};
 }
 
 } // namespace
@@ -238,11 +248,11 @@ int main(int argc, char** argv) {
     }
     const Result m = measure(config_for(*r.shape, r.N, r.rate, from), r.threads, repeats, min_s);
     if (r.threads == 1) serial = m.steps_per_s;
-    std::printf("| %s (alpha %g, phi %g) | %ld | %d | %g | %.0f | %.1f | %s | %.2f | %.0f |\n",
+    std::printf("| %s (alpha %g, phi %g) | %ld | %d | %g | %.0f | %.1f | %s | %.2f | %s |\n",
                 r.shape->name, r.shape->alpha, r.shape->phi, r.N, r.threads, r.rate, m.steps_per_s,
                 m.ns_per_particle_step,
                 r.threads == 1 ? "1" : fmt::format("{:.2f}", m.steps_per_s / serial).c_str(),
-                m.pairs_per_particle, m.steps_per_rebuild);
+                m.pairs_per_particle, m.rebuild_text().c_str());
     std::fflush(stdout);
     out.push_back({{"system", r.shape->name},
                    {"alpha", r.shape->alpha},
@@ -253,7 +263,10 @@ int main(int argc, char** argv) {
                    {"steps_per_second", m.steps_per_s},
                    {"ns_per_particle_step", m.ns_per_particle_step},
                    {"pairs_per_particle", m.pairs_per_particle},
-                   {"steps_per_rebuild", m.steps_per_rebuild},
+                   {"steps_per_rebuild", m.rebuilds > 0 ? nlohmann::json(m.steps_per_rebuild)
+                                                        : nlohmann::json(nullptr)},
+                   {"steps_timed", m.steps_timed},
+                   {"rebuilds_timed", m.rebuilds},
                    {"bytes_per_particle", m.bytes_per_particle},
                    {"repeats", repeats}});
   }
