@@ -35,6 +35,10 @@ const char* to_string(JamOutcome o) {
   case JamOutcome::StepUnderflow:
     return "the packing-fraction step fell below 1e-15 phi with the energy still outside the "
            "window (it jumps across it: rearrangements at this phi)";
+  case JamOutcome::Unconverged:
+    return "the minimisation at the last phi did not reach jam.force_tol within 5 rounds of "
+           "jam.max_iterations with its energy in the window (no mechanical equilibrium: raise "
+           "jam.max_iterations)";
   case JamOutcome::Stopped: return "stopped";
   }
   return "?";
@@ -47,20 +51,26 @@ JamOutcome compress_quasistatic(Particles& p, Box& box, NeighborList& nl, const 
   ForceField f;
   const double n = static_cast<double>(p.size());
   auto minimise = [&] {
-    const FireResult r = fire_minimize(p, box, nl, 0.0, f, fp);
-    if (r.stopped) return false;
-    st.iterations += r.iterations;
-    st.last_iterations = r.iterations;
-    st.unconverged += !r.converged;
-    st.energy = r.energy / n;
-    st.max_force = r.max_force;
+    st.last_iterations = 0;
+    for (int round = 1;; ++round) { // rounds: kMinimiseRounds (compression.hpp)
+      const FireResult r = fire_minimize(p, box, nl, 0.0, f, fp);
+      if (r.stopped) return false;
+      st.iterations += r.iterations;
+      st.last_iterations += r.iterations;
+      st.energy = r.energy / n;
+      st.max_force = r.max_force;
+      st.last_converged = r.converged;
+      if (r.converged || st.energy < jc.energy_low || round == kMinimiseRounds) break;
+    }
+    st.unconverged += !st.last_converged;
     st.minimized = true;
     on_minimized(st, p, box);
     return true;
   };
   if (!st.minimized && !minimise()) return JamOutcome::Stopped;
   for (;;) {
-    if (st.energy >= jc.energy_low && st.energy <= jc.energy_high) return JamOutcome::Jammed;
+    if (st.energy >= jc.energy_low && st.energy <= jc.energy_high)
+      return st.last_converged ? JamOutcome::Jammed : JamOutcome::Unconverged;
     if (st.compressions >= jc.max_compressions) return JamOutcome::TooManySteps;
     // below the window: no overlap survives, grow; above it: overcompressed, shrink; the step
     // halves whenever the direction turns (O'Hern et al. 2003)

@@ -85,6 +85,7 @@ nlohmann::json state_json(const QuasistaticState& s) {
           {"iterations", s.iterations},
           {"unconverged", s.unconverged},
           {"last_iterations", s.last_iterations},
+          {"last_converged", s.last_converged},
           {"energy", s.energy},
           {"max_force", s.max_force},
           {"rate_steps", s.rate_steps},
@@ -103,6 +104,7 @@ QuasistaticState state_from(const nlohmann::json& j) {
   s.iterations = j.at("iterations");
   s.unconverged = j.at("unconverged");
   s.last_iterations = j.at("last_iterations");
+  s.last_converged = j.value("last_converged", true); // absent before 0.2.4
   s.energy = j.at("energy");
   s.max_force = j.at("max_force");
   s.rate_steps = j.at("rate_steps");

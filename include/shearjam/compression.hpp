@@ -30,7 +30,8 @@ struct QuasistaticState {
   std::int64_t compressions = 0; // packing-fraction steps done
   std::int64_t iterations = 0;   // FIRE iterations, all minimisations
   std::int64_t unconverged = 0;  // minimisations that reached max_iterations
-  std::int64_t last_iterations = 0;
+  std::int64_t last_iterations = 0; // of the last minimisation, all its rounds
+  bool last_converged = true;    // the last minimisation reached force_tol (or the floor)
   double energy = 0.0;           // minimised energy per particle at phi (k_e)
   double max_force = 0.0;        // residual generalised force of the last minimisation
   // "rate" only: the compression that precedes the bisection (steps < 0: not done yet)
@@ -39,7 +40,16 @@ struct QuasistaticState {
   bool rate_reached = false;
 };
 
-enum class JamOutcome { Jammed, TooManySteps, StepUnderflow, Stopped };
+enum class JamOutcome { Jammed, TooManySteps, StepUnderflow, Unconverged, Stopped };
+
+// A minimisation that stops at jam.max_iterations with its energy per particle at or above
+// jam.energy_low may still fall through the window, so its verdict would be a guess: it goes on
+// from where it stopped (FIRE restarted from rest), up to this many rounds in all. An energy in
+// the window counts as jammed only once the minimisation converged; still unconverged after
+// the last round, the run ends as JamOutcome::Unconverged. (Measured: alpha = 2, N = 64 rods
+// were declared jammed at phi 0.811 with a residual force of 1e-8, the size of the contact
+// forces themselves, after one round of 2e6 iterations.)
+inline constexpr int kMinimiseRounds = 5;
 const char* to_string(JamOutcome o);
 
 // Runs the quasistatic protocol from `st` (phi_init, dphi set; or a checkpointed state) to its

@@ -4,6 +4,8 @@
 // isolated particle in the isotropically compressing host (r(t) = r0 L(t)/L0, theta fixed).
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include <cmath>
 
 #include "shearjam/compression.hpp"
@@ -66,21 +68,37 @@ TEST(Fire, OverlappingPairsSeparate) {
 // A jammed disk packing (the quasistatic protocol, N = 64) is a minimum: minimising it again
 // takes no iteration and moves nothing; its reported residual is the recomputed one, below
 // force_tol; its energy lies in the window.
-TEST(Fire, MinimumStaysPut) {
+namespace {
+struct Jammed {
   Particles p = make_bidisperse(64, 0.0, 1.4);
   Box box;
   JamConfig jc;
-  jc.phi_init = 0.7;
-  box.L = box_length_for(p, jc.phi_init);
-  place_random(p, box, 3, kPlacementGap);
-  NeighborList nl(0.2);
+  NeighborList nl{0.2};
   FireParams fp;
-  fp.energy_floor = 1e-18;
   QuasistaticState st;
-  st.phi = jc.phi_init;
-  st.dphi = jc.dphi;
-  const JamOutcome o = compress_quasistatic(p, box, nl, jc, fp, st, [](auto&&...) {});
-  ASSERT_EQ(o, JamOutcome::Jammed);
+  JamOutcome o;
+  Jammed() {
+    jc.phi_init = 0.7;
+    box.L = box_length_for(p, jc.phi_init);
+    place_random(p, box, 3, kPlacementGap);
+    fp.energy_floor = 1e-18;
+    st.phi = jc.phi_init;
+    st.dphi = jc.dphi;
+    o = compress_quasistatic(p, box, nl, jc, fp, st, [](auto&&...) {});
+  }
+};
+} // namespace
+
+TEST(Fire, MinimumStaysPut) {
+  Jammed j;
+  Particles& p = j.p;
+  Box& box = j.box;
+  JamConfig& jc = j.jc;
+  NeighborList& nl = j.nl;
+  FireParams& fp = j.fp;
+  QuasistaticState& st = j.st;
+  ASSERT_EQ(j.o, JamOutcome::Jammed);
+  EXPECT_TRUE(st.last_converged);
   EXPECT_GE(st.energy, jc.energy_low);
   EXPECT_LE(st.energy, jc.energy_high);
   EXPECT_LT(st.max_force, fp.force_tol);
@@ -94,6 +112,46 @@ TEST(Fire, MinimumStaysPut) {
   EXPECT_DOUBLE_EQ(r.max_force, st.max_force);
   EXPECT_LT(max_generalized_force(p, f), fp.force_tol);
   EXPECT_NEAR(r.energy / 64.0, st.energy, 1e-30);
+}
+
+// An energy in the window counts as jammed only at mechanical equilibrium. The jammed packing
+// above with every centre moved by up to 1e-9 (energy still in the window, forces far above
+// force_tol) and max_iterations = 5: five rounds of 5 iterations cannot converge, and the
+// verdict is Unconverged (before the rounds and this rule it was Jammed at once); with the
+// default max_iterations the same start is jammed again, at equilibrium.
+TEST(Compression, WindowCountsOnlyAtEquilibrium) {
+  Jammed j;
+  ASSERT_EQ(j.o, JamOutcome::Jammed);
+  std::mt19937_64 rng(5);
+  std::uniform_real_distribution<double> u(-1e-9, 1e-9);
+  for (std::size_t i = 0; i < j.p.size(); ++i) {
+    j.p.x[i] += u(rng);
+    j.p.y[i] += u(rng);
+  }
+  j.nl.invalidate();
+  const Particles start = j.p;
+  QuasistaticState st = j.st;
+  st.minimized = false;
+  FireParams fp = j.fp;
+  fp.max_iterations = 5;
+  std::int64_t calls = 0;
+  const JamOutcome o = compress_quasistatic(j.p, j.box, j.nl, j.jc, fp, st,
+                                            [&](auto&&...) { ++calls; });
+  EXPECT_EQ(o, JamOutcome::Unconverged);
+  EXPECT_EQ(calls, 1);
+  EXPECT_FALSE(st.last_converged);
+  EXPECT_GE(st.energy, j.jc.energy_low);
+  EXPECT_LE(st.energy, j.jc.energy_high);
+  EXPECT_EQ(st.last_iterations, kMinimiseRounds * 5);
+  EXPECT_GT(st.max_force, fp.force_tol);
+  j.p = start;
+  j.nl.invalidate();
+  QuasistaticState st2 = j.st;
+  st2.minimized = false;
+  EXPECT_EQ(compress_quasistatic(j.p, j.box, j.nl, j.jc, j.fp, st2, [](auto&&...) {}),
+            JamOutcome::Jammed);
+  EXPECT_TRUE(st2.last_converged);
+  EXPECT_LT(st2.max_force, j.fp.force_tol);
 }
 
 // A minimisation that cannot finish in max_iterations says so.
