@@ -105,31 +105,11 @@ namespace {
 // non-aliasing pointers and counts instead of branches, so each one vectorises. (Written
 // inside Heun::step the same loops stayed scalar in its x86-64-v3 clone.)
 
-// Predictor: q0 = q, q += dt v.
-SHEARJAM_MULTIVERSION void predict(std::size_t n, double dt, double* __restrict q,
-                                   double* __restrict q0, const double* __restrict v) {
-  for (std::size_t i = 0; i < n; ++i) {
-    q0[i] = q[i];
-    q[i] += dt * v[i];
-  }
-}
-
-// Corrector: q = q0 + h (v1 + v2), h = dt/2. Returns how many results are not finite.
-SHEARJAM_MULTIVERSION std::size_t correct(std::size_t n, double h, double* __restrict q,
-                                          const double* __restrict q0, const double* __restrict v1,
-                                          const double* __restrict v2) {
-  constexpr double kMax = std::numeric_limits<double>::max();
-  std::size_t nonfinite = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    q[i] = q0[i] + h * (v1[i] + v2[i]);
-    nonfinite += !(std::abs(q[i]) <= kMax);
-  }
-  return nonfinite;
-}
-
-// The same in box units for a box shrinking by lambda over the step (isotropic compression):
-// predictor q0 = q, q = lambda (q + dt v); corrector q = lambda q0 + h (lambda v1 + v2), i.e.
-// Heun for the box coordinate s = q / L, ds/dt = v / L, in which the host motion drops out.
+// Predictor q0 = q, q = lambda (q + dt v); corrector q = lambda q0 + h (lambda v1 + v2), h =
+// dt/2. lambda = L(n+1)/L(n) is the box's change over the step: Heun for the box coordinate
+// s = q / L, ds/dt = v / L, in which the host motion of isotropic compression drops out
+// exactly; lambda = 1 (shear, and every angle) is plain Heun, to the bit (1 x = x in IEEE).
+// The corrector returns how many results are not finite.
 SHEARJAM_MULTIVERSION void predict_scaled(std::size_t n, double dt, double lambda,
                                           double* __restrict q, double* __restrict q0,
                                           const double* __restrict v) {
@@ -179,55 +159,22 @@ void Heun::wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g
 }
 
 void Heun::finish(Particles& p, Box& box, NeighborList& nl, std::int64_t n) {
-  if (!shear_) {
-    finish_compression(p, box, nl, n);
-    return;
-  }
   const std::size_t np = p.size();
+  // shear: the box is fixed; compression: it shrinks by lambda over the step (box units)
+  const double L1 = shear_ ? box.L : box_length_at(n + 1), lambda = shear_ ? 1.0 : L1 / box.L;
   for_chunks(np, threads_, [&](std::size_t b, std::size_t e) {
-    predict(e - b, dt_, p.x.data() + b, x0_.data() + b, vx1_.data() + b);
-    predict(e - b, dt_, p.y.data() + b, y0_.data() + b, vy1_.data() + b);
-    predict(e - b, dt_, p.theta.data() + b, th0_.data() + b, w1_.data() + b);
+    predict_scaled(e - b, dt_, lambda, p.x.data() + b, x0_.data() + b, vx1_.data() + b);
+    predict_scaled(e - b, dt_, lambda, p.y.data() + b, y0_.data() + b, vy1_.data() + b);
+    predict_scaled(e - b, dt_, 1.0, p.theta.data() + b, th0_.data() + b, w1_.data() + b);
   });
+  box.L = L1;
   const double g1 = box_strain_at(n + 1);
   box.gamma = lees_edwards_offset(g1);
   nl.update(p, box, g1);
   compute_forces(p, box, nl, f_, tot_, false);
   check_crossed(n);
-  overdamped_velocities(p, mob_, f_, rate_at(n + 1), vx2_.data(), vy2_.data(), w2_.data(),
-                        threads_);
-  const double h = 0.5 * dt_;
-  const std::int64_t nonfinite =
-      count_chunks(np, threads_, [&](std::size_t b, std::size_t e) {
-        const std::size_t m = e - b;
-        std::size_t bad = correct(m, h, p.x.data() + b, x0_.data() + b, vx1_.data() + b,
-                                  vx2_.data() + b);
-        bad += correct(m, h, p.y.data() + b, y0_.data() + b, vy1_.data() + b, vy2_.data() + b);
-        bad += correct(m, h, p.theta.data() + b, th0_.data() + b, w1_.data() + b,
-                       w2_.data() + b);
-        return static_cast<std::int64_t>(bad);
-      });
-  wrap_outside(p, box, nl, g1); // the (rare) particles that left the primary cell
-  if (nonfinite > 0)
-    throw BlowUp(fmt::format("non-finite position or angle after step {}, strain {:.6f}", n,
-                             strain_at(n + 1)),
-                 n, strain_at(n + 1));
-}
-
-void Heun::finish_compression(Particles& p, Box& box, NeighborList& nl, std::int64_t n) {
-  const std::size_t np = p.size();
-  const double L1 = box_length_at(n + 1), lambda = L1 / box.L;
-  for_chunks(np, threads_, [&](std::size_t b, std::size_t e) {
-    predict_scaled(e - b, dt_, lambda, p.x.data() + b, x0_.data() + b, vx1_.data() + b);
-    predict_scaled(e - b, dt_, lambda, p.y.data() + b, y0_.data() + b, vy1_.data() + b);
-    predict(e - b, dt_, p.theta.data() + b, th0_.data() + b, w1_.data() + b);
-  });
-  box.L = L1;
-  const double g = box_strain_at(n + 1);
-  nl.update(p, box, g);
-  compute_forces(p, box, nl, f_, tot_, false);
-  check_crossed(n);
-  overdamped_velocities(p, mob_, f_, 0.0, vx2_.data(), vy2_.data(), w2_.data(), threads_);
+  overdamped_velocities(p, mob_, f_, shear_ ? rate_at(n + 1) : 0.0, vx2_.data(), vy2_.data(),
+                        w2_.data(), threads_);
   const double h = 0.5 * dt_;
   const std::int64_t nonfinite =
       count_chunks(np, threads_, [&](std::size_t b, std::size_t e) {
@@ -236,13 +183,14 @@ void Heun::finish_compression(Particles& p, Box& box, NeighborList& nl, std::int
                                          vx1_.data() + b, vx2_.data() + b);
         bad += correct_scaled(m, h, lambda, p.y.data() + b, y0_.data() + b, vy1_.data() + b,
                               vy2_.data() + b);
-        bad += correct(m, h, p.theta.data() + b, th0_.data() + b, w1_.data() + b,
-                       w2_.data() + b);
+        bad += correct_scaled(m, h, 1.0, p.theta.data() + b, th0_.data() + b, w1_.data() + b,
+                              w2_.data() + b);
         return static_cast<std::int64_t>(bad);
       });
-  wrap_outside(p, box, nl, g);
+  wrap_outside(p, box, nl, g1); // the (rare) particles that left the primary cell
   if (nonfinite > 0)
-    throw BlowUp(fmt::format("non-finite position or angle after step {} of the compression", n),
+    throw BlowUp(fmt::format("non-finite position or angle after step {}, strain {:.6f}", n,
+                             strain_at(n + 1)),
                  n, strain_at(n + 1));
 }
 

@@ -107,7 +107,6 @@ public:
 
 private:
   void check_crossed(std::int64_t n) const;
-  void finish_compression(Particles& p, Box& box, NeighborList& nl, std::int64_t n);
   void wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g);
 
   double dt_;
