@@ -11,9 +11,9 @@
 //  - N > 1024: k x k periodic copies of the N = 1024 state (an exact Lees-Edwards tiling: copy
 //    (m, n) sits at (x + m L + n gamma L, y + n L) in the box of side k L with the same
 //    offset), numbered as a long run of that size keeps its particles: shuffled within each
-//    species below kRowOrderMin, along the Hilbert curve above (System renumbers every 4th
+//    species below kRowOrderMin, along rows above (order_by_rows; System renumbers every 4th
 //    rebuild, reorder.hpp), so the benchmark pays the memory traffic a real run pays.
-//    --order rows|shuffled measure the other numberings (docs/performance.md).
+//    --order shuffled measures the scrambled numbering (docs/performance.md).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -88,9 +88,10 @@ std::string base_state(const Shape& s, long N, const fs::path& src, const fs::pa
 }
 
 // k x k Lees-Edwards copies of a frame, each species shuffled (seeded: the same every time),
-// then, from kRowOrderMin particles, numbered by `order`: "curve" (the Hilbert order a long run
-// keeps, the default), "rows" (a random start's order_by_rows) or "shuffled" (left shuffled:
-// the order a long run without renumbering drifts towards).
+// then, from kRowOrderMin particles, numbered by `order`: "rows" (order_by_rows: the order a
+// random start has and a long run keeps, System renumbering along rows, reorder.hpp; the
+// default) or "shuffled" (left shuffled: the order a long run without renumbering drifts
+// towards).
 std::string tiled(const std::string& base, int k, const fs::path& cache, const std::string& tag,
                   const Shape& shape, const std::string& order) {
   const fs::path f = cache / fmt::format("{}-x{}-v3-{}.gsd", tag, k, order);
@@ -119,9 +120,7 @@ std::string tiled(const std::string& base, int k, const fs::path& cache, const s
   if (static_cast<std::int64_t>(n) >= kRowOrderMin) {
     Particles p = make_bidisperse(n, shape.alpha, 1.4);
     p.x = t.x, p.y = t.y, p.theta = t.theta;
-    const double range = NeighborList(default_skin(shape.alpha)).list_range(p);
-    if (order == "curve") order_along_curve(p, range, t.L); // System's own, reorder.hpp
-    if (order == "rows") order_by_rows(p, range);
+    if (order == "rows") order_by_rows(p, NeighborList(default_skin(shape.alpha)).list_range(p));
     t.x = p.x, t.y = p.y, t.theta = p.theta;
   }
   write_gsd_snapshot(f.string(), t);
@@ -185,7 +184,7 @@ Result measure(const Config& c, int threads, int repeats, double min_seconds) {
 
 int main(int argc, char** argv) {
   bool quick = false;
-  std::string json_out = "bench-runs.json", only_shape, order = "curve";
+  std::string json_out = "bench-runs.json", only_shape, order = "rows";
   long only_n = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -197,13 +196,12 @@ int main(int argc, char** argv) {
       only_shape = argv[++i];
     else if (a == "--N" && i + 1 < argc)
       only_n = std::atol(argv[++i]);
-    else if (a == "--order" && i + 1 < argc && (std::string(argv[i + 1]) == "curve" ||
-                                                 std::string(argv[i + 1]) == "rows" ||
-                                                 std::string(argv[i + 1]) == "shuffled"))
+    else if (a == "--order" && i + 1 < argc &&
+             (std::string(argv[i + 1]) == "rows" || std::string(argv[i + 1]) == "shuffled"))
       order = argv[++i];
     else {
       std::fprintf(stderr, "usage: shearjam_bench_runs [--quick] [--json FILE] [--shape NAME] [--N N] "
-                           "[--order curve|rows|shuffled]\n");
+                           "[--order rows|shuffled]\n");
       return 2;
     }
   }

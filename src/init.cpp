@@ -93,8 +93,10 @@ void place_random(Particles& p, const Box& box, std::uint64_t seed, double min_g
 
 void order_by_rows(Particles& p, double row_height) {
   const std::size_t n = p.size();
+  const bool tags = !p.tag.empty();
   std::vector<std::size_t> idx;
   std::vector<double> x(n), y(n), th(n);
+  std::vector<std::int32_t> tag(tags ? n : 0);
   for (std::size_t b = 0; b < n;) {
     std::size_t e = b + 1;
     while (e < n && p.R[e] == p.R[b] && p.a[e] == p.a[b]) ++e;
@@ -109,12 +111,14 @@ void order_by_rows(Particles& p, double row_height) {
       x[b + k] = p.x[idx[k]];
       y[b + k] = p.y[idx[k]];
       th[b + k] = p.theta[idx[k]];
+      if (tags) tag[b + k] = p.tag[idx[k]];
     }
     b = e;
   }
   p.x = std::move(x);
   p.y = std::move(y);
   p.theta = std::move(th);
+  if (tags) p.tag = std::move(tag);
 }
 
 } // namespace shearjam

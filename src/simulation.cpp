@@ -103,7 +103,7 @@ System::System(const Config& c, const RunState& s, double skin)
 void System::reorder() {
   reorder_epoch_ = nlist.builds() / kReorderEvery;
   if (static_cast<std::int64_t>(particles.size()) < reorder_min) return;
-  order_along_curve(particles, nlist.list_range(particles), box.L);
+  renumber(particles, nlist.list_range(particles));
   nlist.invalidate(); // the next step rebuilds for the new numbering
 }
 

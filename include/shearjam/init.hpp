@@ -35,7 +35,8 @@ void place_random(Particles& p, const Box& box, std::uint64_t seed, double min_g
 inline constexpr std::int64_t kRowOrderMin = 8192;
 
 // Renumbers the particles of each species (runs of equal shape) in the order of rows of height
-// row_height in y, and of x within a row, by permuting positions and angles only (particles of
+// row_height in y, and of x within a row, by permuting positions, angles and the tags if there
+// are any (Particles::tag, reorder.hpp) only (particles of
 // a species are interchangeable). The shear moves particles along x, so this order keeps
 // neighbours close in memory for long: a particle leaves its row only by non-affine motion.
 void order_by_rows(Particles& p, double row_height);

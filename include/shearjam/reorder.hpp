@@ -1,8 +1,12 @@
 #pragma once
-// Memory order of large systems: particles renumbered along a Hilbert curve through the box,
-// so that neighbours in space sit near each other in the particle arrays (issue 12, target 3:
-// a flat cost per particle as N grows). Shear scrambles any order over strains of a few, so
-// System renumbers every kReorderEvery-th neighbour-list rebuild (simulation.hpp).
+// Memory order of large systems (issue 12, target 3: a flat cost per particle as N grows):
+// particles numbered along rows of the box (order_by_rows, init.hpp: rows of the list range in
+// height, x within a row), so that a particle's neighbours sit near it in the arrays and the
+// pair loop reads them in a few advancing streams. Shear keeps rows but scrambles the order
+// within them over strains of order one, so System renumbers every kReorderEvery-th
+// neighbour-list rebuild (simulation.hpp). Rows beat a Hilbert curve through cells of the same
+// size on this machine (rods, N = 262144: 95 against 118 ns per particle-step, one thread;
+// scrambled order 160; docs/performance.md).
 //
 // Invisible in every output: a renumbering permutes only positions, angles and the tags
 // (Particles::tag) within one species, whose particles share every per-particle constant; the
@@ -19,14 +23,8 @@ namespace shearjam {
 inline constexpr std::int64_t kReorderMin = 8192; // particles
 inline constexpr std::uint64_t kReorderEvery = 4; // neighbour-list rebuilds
 
-// Position of cell (cx, cy) along the Hilbert curve through the 2^bits x 2^bits cells
-// (0 <= cx, cy < 2^bits, bits <= 31): consecutive positions are edge-neighbouring cells.
-std::uint64_t hilbert_index(unsigned bits, std::uint32_t cx, std::uint32_t cy);
-
-// Renumbers the particles of each species (runs of equal R and a) in the order of their cells
-// (side >= cell, in [0, L)^2; centres outside are clamped to the edge cells) along the Hilbert
-// curve, ties in the current order. Permutes x, y, theta and tag (set to the identity first
-// if empty). Deterministic; O(N log N).
-void order_along_curve(Particles& p, double cell, double L);
+// Renumbers p along rows of height row_height (order_by_rows), its tags with it (set to the
+// identity first if empty). Deterministic; O(N log N).
+void renumber(Particles& p, double row_height);
 
 } // namespace shearjam

@@ -31,8 +31,8 @@ struct System {
   Heun heun;
   Sampler sampler; // contact statistics of the sampled configurations, binned for system.alpha
   std::int64_t step = 0;
-  // Systems of at least this many particles are renumbered along a Hilbert curve every
-  // kReorderEvery-th list rebuild (reorder.hpp; tests lower it). Set before the first step.
+  // Systems of at least this many particles are renumbered along rows every kReorderEvery-th
+  // list rebuild (reorder.hpp; tests lower it). Set before the first step.
   std::int64_t reorder_min = kReorderMin;
 
   // Builds the system and its starting configuration: random placement (seeded), or with

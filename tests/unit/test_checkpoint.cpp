@@ -28,7 +28,7 @@ RunState some_state() {
     s.advance(&st.samples.back());
   }
   st.trajectory = {3, 12345, 1280, 256, 45};
-  order_along_curve(st.particles, 3.0, st.L); // tags, as a renumbered large system has them
+  renumber(st.particles, 3.0); // tags, as a renumbered large system has them
   st.wall_seconds = 12.5;
   return st;
 }
@@ -103,7 +103,7 @@ TEST(Checkpoint, ContinuationIsBitForBit) {
   EXPECT_GT(a.nlist.builds(), 2u); // the window includes rebuilds
 }
 
-// The same with the Hilbert renumbering of large systems switched on for these 128 particles
+// The same with the renumbering of large systems switched on for these 128 particles
 // (reorder.hpp): renumberings inside the window, checkpointed in the middle of the sequence
 // (the tags travel in the file), and the continuation is still bit for bit.
 TEST(Checkpoint, ContinuationWithRenumberingIsBitForBit) {

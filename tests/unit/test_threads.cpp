@@ -1,7 +1,7 @@
 // Threads change no bit: whole Heun runs on 1, 2 and 3 threads end in identical states
 // (positions, angles, list rebuilds) and identical samples. N = 9000, above kParallelMin = 8192,
 // so that every threaded loop really splits (36 chunks of 256 particles, an odd last one), with
-// list rebuilds, Hilbert renumberings (N >= kReorderMin), sampled steps, particles wrapping
+// list rebuilds, renumberings along rows (N >= kReorderMin), sampled steps, particles wrapping
 // through the Lees-Edwards boundary and a reset of the offset during the run.
 #include <gtest/gtest.h>
 
@@ -60,7 +60,7 @@ TEST_P(ThreadsChangeNoBit, WholeRun) {
   const double phi = alpha == 0.0 ? 0.84 : 0.90;
   const Outcome one = run_on(1, alpha, phi);
   EXPECT_GT(one.builds, 2u); // rebuilds happened inside the run
-  EXPECT_FALSE(one.tag.empty()); // and Hilbert renumberings (reorder.hpp)
+  EXPECT_FALSE(one.tag.empty()); // and renumberings (reorder.hpp)
   for (int threads : {2, 3}) {
     const Outcome t = run_on(threads, alpha, phi);
     EXPECT_TRUE(same_bits(t.x, one.x)) << threads << " threads";
