@@ -136,7 +136,7 @@ double estimated_cost_seconds(const Config& c) {
 
 double estimated_jam_cost_seconds(const Config& c) {
   const double n = static_cast<double>(c.system.N);
-  return c.system.alpha > 0 ? 1.0 * n * n / 64.0 : 0.004 * n;
+  return c.system.alpha > 0 ? 1.0 * n * n : 0.004 * n;
 }
 
 SweepPlan parse_sweep_plan(const std::string& text, const std::string& source) {

@@ -40,8 +40,10 @@ SweepPlan parse_sweep_plan(const std::string& toml_text, const std::string& sour
 // ~65 ns per particle-step for disks, ~170 ns for rods.
 double estimated_cost_seconds(const Config& c);
 // The same for a `shearjam jam` compression, a coarse guess from the runs in the README:
-// disks ~4 ms per particle (N = 256: 0.5-1.3 s), rods ~N^2/64 s (alpha = 1, N = 64: 35-225 s,
-// N = 256: 416 s); FIRE near jamming dominates, its iterations vary tenfold between seeds.
+// disks ~4 ms per particle (N = 256: 0.5-1.3 s); rods ~N^2 s, since 0.2.4 every verdict waits
+// for equilibrium and a near-jammed rod packing takes 1e7-1e8 FIRE iterations to get there
+// (alpha = 1, 2, N = 64: 7-10 min per compression ending unconverged at 1e7 iterations per
+// minimisation, about an hour at the 1e8 that suffice); its iterations vary tenfold between seeds.
 double estimated_jam_cost_seconds(const Config& c);
 
 } // namespace shearjam
