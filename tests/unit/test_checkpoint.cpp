@@ -68,6 +68,16 @@ void expect_same(const RunState& a, const RunState& b) {
   EXPECT_EQ(a.wall_seconds, b.wall_seconds);
 }
 
+// Two systems that should have followed the same trajectory: the same bits everywhere.
+void expect_same_dynamics(const System& a, const System& b) {
+  EXPECT_EQ(a.particles.x, b.particles.x);
+  EXPECT_EQ(a.particles.y, b.particles.y);
+  EXPECT_EQ(a.particles.theta, b.particles.theta);
+  EXPECT_EQ(a.particles.tag, b.particles.tag);
+  EXPECT_EQ(a.box.gamma, b.box.gamma);
+  EXPECT_EQ(a.nlist.builds(), b.nlist.builds());
+}
+
 void expect_refused(const std::string& path, const std::string& why) {
   try {
     load_checkpoint(path);
@@ -95,11 +105,7 @@ TEST(Checkpoint, ContinuationIsBitForBit) {
   for (int k = 0; k < 3000; ++k) a.advance(nullptr); // crosses the offset reset at strain 1/2
   System b(c, load_checkpoint(d.file("c.bin")));
   for (int k = 0; k < 3000; ++k) b.advance(nullptr);
-  EXPECT_EQ(a.particles.x, b.particles.x);
-  EXPECT_EQ(a.particles.y, b.particles.y);
-  EXPECT_EQ(a.particles.theta, b.particles.theta);
-  EXPECT_EQ(a.box.gamma, b.box.gamma);
-  EXPECT_EQ(a.nlist.builds(), b.nlist.builds());
+  expect_same_dynamics(a, b);
   EXPECT_GT(a.nlist.builds(), 2u); // the window includes rebuilds
 }
 
@@ -122,11 +128,7 @@ TEST(Checkpoint, ContinuationWithRenumberingIsBitForBit) {
   System b(c, load_checkpoint(d.file("c.bin")));
   b.reorder_min = 0;
   for (int k = 0; k < 6000; ++k) b.advance(nullptr);
-  EXPECT_EQ(a.particles.x, b.particles.x);
-  EXPECT_EQ(a.particles.y, b.particles.y);
-  EXPECT_EQ(a.particles.theta, b.particles.theta);
-  EXPECT_EQ(a.particles.tag, b.particles.tag);
-  EXPECT_EQ(a.nlist.builds(), b.nlist.builds());
+  expect_same_dynamics(a, b);
 }
 
 // A version-2 checkpoint (before tags) is still read, as the identity numbering.
