@@ -45,7 +45,7 @@ int render_command(const RenderArgs& a) {
   p.x = f.x;
   p.y = f.y;
   p.theta = f.theta;
-  const Box box{f.L, f.gamma};
+  const Box box(f.L, f.Ly, f.gamma);
   RenderOptions opt;
   if (a.color == "orientation") opt.color = RenderOptions::Color::Orientation;
   else if (a.color == "size") opt.color = RenderOptions::Color::Size;

@@ -99,8 +99,8 @@ std::string tiled(const std::string& base, int k, const fs::path& cache, const s
   const GsdFrame b = read_gsd_frame(base);
   const std::size_t n0 = b.x.size(), half = n0 / 2;
   GsdFrame t = b;
-  const Box big{b.L * k, b.gamma};
-  t.L = big.L;
+  const Box big = Box::square(b.L * k, b.gamma);
+  t.L = t.Ly = big.Lx;
   const std::size_t n = n0 * static_cast<std::size_t>(k * k);
   t.x.assign(n, 0.0), t.y.assign(n, 0.0), t.theta.assign(n, 0.0), t.type.assign(n, 0);
   std::vector<std::size_t> slot_small(n / 2), slot_big(n / 2);

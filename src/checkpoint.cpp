@@ -121,7 +121,7 @@ std::string encode(const RunState& s) {
   const Particles& p = s.particles;
   for (const auto* v : {&p.x, &p.y, &p.theta, &p.R, &p.a, &p.area, &p.I, &p.dI}) w.put_vec(*v);
   w.put_vec(p.type);
-  w.put(s.L);
+  w.put(s.Lx);
   w.put(s.gamma);
   const auto& nl = s.nlist;
   w.put<std::uint8_t>(nl.built ? 1 : 0);
@@ -145,6 +145,10 @@ std::string encode(const RunState& s) {
   w.put_vec(s.angles.sums);
   w.put_vec(s.angles.counts);
   w.put_vec(p.tag); // version 3
+  w.put(s.Ly);      // version 4
+  w.put(s.L0);
+  w.put(nl.Lx_ref);
+  w.put(nl.Ly_ref);
   return std::move(w.bytes());
 }
 
@@ -157,7 +161,7 @@ RunState decode(const char* data, std::size_t n, const std::string& path, std::u
   Particles& p = s.particles;
   for (auto* v : {&p.x, &p.y, &p.theta, &p.R, &p.a, &p.area, &p.I, &p.dI}) *v = r.get_vec<double>();
   p.type = r.get_vec<std::uint8_t>();
-  s.L = r.get<double>();
+  s.Lx = r.get<double>();
   s.gamma = r.get<double>();
   auto& nl = s.nlist;
   nl.built = r.get<std::uint8_t>() != 0;
@@ -169,7 +173,6 @@ RunState decode(const char* data, std::size_t n, const std::string& path, std::u
   nl.thr = r.get_vec<double>();
   nl.start = r.get_vec<std::int32_t>();
   nl.nbr = r.get_vec<std::int32_t>();
-  nl.L_ref = s.L; // a checkpointed run's box side never changes
   const auto ns = r.get<std::uint64_t>();
   if (ns > n / sizeof(double)) r.fail();
   s.samples.resize(ns);
@@ -184,13 +187,22 @@ RunState decode(const char* data, std::size_t n, const std::string& path, std::u
   s.angles.sums = r.get_vec<double>();
   s.angles.counts = r.get_vec<std::uint64_t>();
   if (version >= 3) p.tag = r.get_vec<std::int32_t>();
+  if (version >= 4) {
+    s.Ly = r.get<double>();
+    s.L0 = r.get<double>();
+    nl.Lx_ref = r.get<double>();
+    nl.Ly_ref = r.get<double>();
+  } else { // a square box that never changed
+    s.Ly = nl.Lx_ref = nl.Ly_ref = s.Lx;
+  }
   if (!r.done()) r.fail();
   if (s.angles.sums.size() != s.angles.counts.size() * s.angles.width) r.fail();
   // Structural consistency: every per-particle array has N entries, the pair list is sound.
   const std::size_t np = p.x.size();
   for (const auto* v : {&p.y, &p.theta, &p.R, &p.a, &p.area, &p.I, &p.dI})
     if (v->size() != np) r.fail();
-  if (p.type.size() != np || s.step < 0 || !(s.L > 0.0)) r.fail();
+  if (p.type.size() != np || s.step < 0 || !(s.Lx > 0.0) || !(s.Ly > 0.0) || !(s.L0 >= 0.0))
+    r.fail();
   if (!p.tag.empty()) { // a permutation of 0 .. N-1
     if (p.tag.size() != np) r.fail();
     std::vector<char> seen(np, 0);
@@ -266,9 +278,9 @@ RunState load_checkpoint(const std::string& path) {
   std::memcpy(&version, &file[8], 4);
   std::memcpy(&crc, &file[12], 4);
   std::memcpy(&size, &file[16], 8);
-  if (version != kCheckpointVersion && version != 2)
+  if (version > kCheckpointVersion || version < 2)
     throw CheckpointError(fmt::format("checkpoint {}: format version {}, this shearjam reads "
-                                      "versions 2 and {} (refused)",
+                                      "versions 2 to {} (refused)",
                                       path, version, kCheckpointVersion));
   if (size != file.size() - kHeader)
     throw CheckpointError(fmt::format("checkpoint {}: truncated or padded ({} payload bytes, "

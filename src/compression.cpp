@@ -17,8 +17,8 @@ double phi_of(const Particles& p, double L) {
 }
 
 void rescale_to(Particles& p, Box& box, NeighborList& nl, double phi) {
-  const double L = box_length_for(p, phi), s = L / box.L;
-  box.L = L;
+  const double L = box_length_for(p, phi), s = L / box.Lx; // the box is square
+  box.set_square(L);
   for (std::size_t i = 0; i < p.size(); ++i) {
     double x = p.x[i] * s, y = p.y[i] * s;
     box.wrap(x, y); // only round-off can carry a centre to x == L
@@ -89,13 +89,13 @@ JamOutcome compress_quasistatic(Particles& p, Box& box, NeighborList& nl, const 
 RateCompression compress_at_rate(Particles& p, Box& box, NeighborList& nl, const JamConfig& jc,
                                  double dt, const volatile std::sig_atomic_t* stop,
                                  double phi_stop) {
-  const double phi0 = phi_of(p, box.L);
+  const double phi0 = phi_of(p, box.Lx);
   // phi(n) = phi0 exp(2 rate n dt) must stay below phi_stop
   const auto n_max = static_cast<std::int64_t>(std::log(phi_stop / phi0) / (2.0 * jc.rate * dt));
   // The model's dynamics under the flow G = -rate 1 (flow.hpp): Heun in box units, where the
   // affine host motion drops out exactly.
   Heun heun(dt, Flow{IsotropicCompression{jc.rate}}, p);
-  heun.set_box_length_origin(box.L);
+  heun.set_box_length_origin(box.Lx);
   box.gamma = 0.0;
   nl.invalidate();
   RateCompression rc;
@@ -107,8 +107,8 @@ RateCompression compress_at_rate(Particles& p, Box& box, NeighborList& nl, const
     }
     const ForceTotals& tot = heun.totals();
     rc.steps = k;
-    rc.phi = phi_of(p, box.L);
-    rc.pressure = 0.5 * (tot.virial[0] + tot.virial[3]) / (box.L * box.L);
+    rc.phi = phi_of(p, box.Lx);
+    rc.pressure = 0.5 * (tot.virial[0] + tot.virial[3]) / box.area();
     if (rc.pressure > jc.pressure) {
       rc.reached = true;
       return rc;

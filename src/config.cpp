@@ -404,9 +404,9 @@ void validate(const Config& c) {
   if (s.seed < 0)
     fail("system.seed", std::to_string(s.seed), "is out of range (allowed: seed >= 0)");
   const auto& sh = c.shear;
-  if (sh.protocol != "steady" && sh.protocol != "oscillatory")
+  if (sh.protocol != "steady" && sh.protocol != "oscillatory" && sh.protocol != "pure")
     fail("shear.protocol", nlohmann::json(sh.protocol).dump(),
-         "is not a protocol (allowed: \"steady\", \"oscillatory\")");
+         "is not a protocol (allowed: \"steady\", \"oscillatory\", \"pure\")");
   if (!(sh.rate > 0.0)) fail("shear.rate", num(sh.rate), "is out of range (allowed: rate > 0)");
   if (!(sh.strain > 0.0))
     fail("shear.strain", num(sh.strain), "is out of range (allowed: strain > 0)");

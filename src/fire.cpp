@@ -40,11 +40,11 @@ void evaluate(const Particles& p, const Box& box, NeighborList& nl, double g, Fo
 
 // Moves every particle by h times its generalised velocity and wraps it into the box.
 void move(Particles& p, const Box& box, NeighborList& nl, double g, const FireState& s, double h) {
-  const double L = box.L;
+  const double Lx = box.Lx, Ly = box.Ly;
   for (std::size_t i = 0; i < p.size(); ++i) {
     double x = p.x[i] + h * s.vx[i], y = p.y[i] + h * s.vy[i];
     p.theta[i] += h * s.vw[i] * s.inv_l[i];
-    if (y < 0.0 || y >= L || x < 0.0 || x >= L) {
+    if (y < 0.0 || y >= Ly || x < 0.0 || x >= Lx) {
       const Box::Shift sh = box.wrap(x, y);
       nl.on_wrap(i, sh.ny, sh.nx, box, g);
     }

@@ -19,12 +19,12 @@ struct LoopView {
   const double *x, *y, *R, *a, *ux, *uy;
   double *fx, *fy, *tau;
   std::size_t n;
-  double L, inv_L, gL;
+  ImageBox b;
 };
 LoopView loop_view(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f) {
   return {nl.start().data(), nl.nbr().data(), p.x.data(),  p.y.data(),  p.R.data(),
           p.a.data(),        f.ux.data(),     f.uy.data(), f.fx.data(), f.fy.data(),
-          f.tau.data(),      p.size(),        box.L,       1.0 / box.L, box.gamma * box.L};
+          f.tau.data(),      p.size(),        box.image()};
 }
 
 // Disks, forces only (the Heun predictor and every unsampled first stage: nearly all
@@ -41,11 +41,11 @@ SHEARJAM_MULTIVERSION void disk_forces_blocked(const Particles& p, const Box& bo
   const double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict R = p.R.data();
   double *fx = f.fx.data(), *fy = f.fy.data();
   const std::size_t np = nl.pairs();
-  const double L = box.L, inv_L = 1.0 / box.L, gL = box.gamma * box.L;
+  const ImageBox b = box.image();
   for (std::size_t k0 = 0; k0 < np; k0 += B) {
     const std::size_t m = std::min(B, np - k0);
     const std::int32_t* __restrict I = first + k0, * __restrict J = nbr + k0;
-    const std::int64_t coincident = detail::disk_block(m, I, J, x, y, R, L, inv_L, gL, bgx, bgy);
+    const std::int64_t coincident = detail::disk_block(m, I, J, x, y, R, b, bgx, bgy);
     // The first particle's sum is carried in registers while I[q] stays the same (pairs are
     // grouped by it, and no other pair touches it meanwhile): the same additions in the same
     // order as fx[I[q]] += gx, without a store-to-load chain through memory (6% of a step).
@@ -69,7 +69,7 @@ SHEARJAM_MULTIVERSION void disk_forces_blocked(const Particles& p, const Box& bo
     fx[cur] = sx;
     fy[cur] = sy;
     if (coincident > 0) [[unlikely]]
-      detail::locate_coincident(m, I, J, x, y, L, inv_L, gL, tot);
+      detail::locate_coincident(m, I, J, x, y, b, tot);
   }
 }
 
@@ -78,7 +78,7 @@ SHEARJAM_MULTIVERSION void disk_forces_blocked(const Particles& p, const Box& bo
 SHEARJAM_MULTIVERSION void disk_loop(const Particles& p, const Box& box, const NeighborList& nl,
                                      ForceField& f, ForceTotals& tot,
                                      std::vector<ContactRecord>* rec) {
-  const auto [start, nbr, x, y, R, a, ux, uy, fx, fy, tau, n, L, inv_L, gL] =
+  const auto [start, nbr, x, y, R, a, ux, uy, fx, fy, tau, n, b] =
       loop_view(p, box, nl, f);
   double vir[4] = {0, 0, 0, 0}, energy = 0.0;
   std::int64_t contacts = 0;
@@ -88,7 +88,7 @@ SHEARJAM_MULTIVERSION void disk_loop(const Particles& p, const Box& box, const N
     for (std::int32_t k = start[i]; k < start[i + 1]; ++k) {
       const std::int32_t j = nbr[k];
       double dx = xi - x[j], dy = yi - y[j];
-      Box::minimum_image(dx, dy, L, inv_L, gL);
+      Box::minimum_image(dx, dy, b);
       const double dij = Ri + R[j];
       const double r2 = dx * dx + dy * dy;
       // Branch-free: about half the listed pairs touch, so a branch here mispredicts often.
@@ -140,12 +140,12 @@ SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles& p, const Box& box
   const double* __restrict ux = f.ux.data(), * __restrict uy = f.uy.data();
   double *fx = f.fx.data(), *fy = f.fy.data(), *tau = f.tau.data();
   const std::size_t np = nl.pairs();
-  const double L = box.L, inv_L = 1.0 / box.L, gL = box.gamma * box.L;
+  const ImageBox b = box.image();
   for (std::size_t k0 = 0; k0 < np; k0 += B) {
     const std::size_t m = std::min(B, np - k0);
     const std::int32_t* __restrict I = first + k0, * __restrict J = nbr + k0;
     detail::rod_load(m, I, J, x, y, ux, uy, a, R, s);
-    detail::rod_block(static_cast<int>(m), L, inv_L, gL, s.dx, s.dy, s.uxi, s.uyi, s.uxj, s.uyj,
+    detail::rod_block(static_cast<int>(m), b, s.dx, s.dy, s.uxi, s.uyi, s.uxj, s.uyj,
                       s.ai, s.aj, s.d, bfx, bfy, bti, btj, s.flag);
     // the first particle's sums in registers, as in disk_forces_blocked
     std::int32_t cur = I[0];
@@ -184,7 +184,7 @@ SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles& p, const Box& box
 SHEARJAM_MULTIVERSION void rod_loop(const Particles& p, const Box& box, const NeighborList& nl,
                                     ForceField& f, ForceTotals& tot,
                                     std::vector<ContactRecord>* rec) {
-  const auto [start, nbr, x, y, R, a, ux, uy, fx, fy, tau, n, L, inv_L, gL] =
+  const auto [start, nbr, x, y, R, a, ux, uy, fx, fy, tau, n, b] =
       loop_view(p, box, nl, f);
   double vir[4] = {0, 0, 0, 0}, energy = 0.0;
   std::int64_t by_type[3] = {0, 0, 0};
@@ -195,7 +195,7 @@ SHEARJAM_MULTIVERSION void rod_loop(const Particles& p, const Box& box, const Ne
     for (std::int32_t k = start[i]; k < start[i + 1]; ++k) {
       const std::int32_t j = nbr[k];
       double dx = xi - x[j], dy = yi - y[j];
-      Box::minimum_image(dx, dy, L, inv_L, gL);
+      Box::minimum_image(dx, dy, b);
       const double reach = ai + a[j] + Ri + R[j];
       if (dx * dx + dy * dy >= reach * reach) continue;
       const PairForce pf = pair_force({dx, dy}, ui, ai, Ri, {ux[j], uy[j]}, a[j], R[j]);

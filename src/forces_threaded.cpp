@@ -25,7 +25,7 @@ static_assert(kParticleTask == kParticleChunk, "the force passes and the per-par
 struct PairInputs {
   const std::int32_t *first, *nbr;
   const double *x, *y, *R, *a, *ux, *uy;
-  double L, inv_L, gL;
+  ImageBox b;
 };
 
 // Pass 1 writes each pair's results side by side (disks: force on i; rods: force on i and the
@@ -36,9 +36,9 @@ SHEARJAM_MULTIVERSION void disk_pairs(std::size_t k0, std::size_t k1, const Pair
   for (std::size_t k = k0; k < k1; k += detail::kPairBlock) {
     const std::size_t m = std::min(detail::kPairBlock, k1 - k);
     const std::int32_t *I = in.first + k, *J = in.nbr + k;
-    if (detail::disk_block(m, I, J, in.x, in.y, in.R, in.L, in.inv_L, in.gL, bgx, bgy) > 0)
+    if (detail::disk_block(m, I, J, in.x, in.y, in.R, in.b, bgx, bgy) > 0)
         [[unlikely]]
-      detail::locate_coincident(m, I, J, in.x, in.y, in.L, in.inv_L, in.gL, tally);
+      detail::locate_coincident(m, I, J, in.x, in.y, in.b, tally);
     double* o = out + 2 * k;
     for (std::size_t q = 0; q < m; ++q) o[2 * q] = bgx[q], o[2 * q + 1] = bgy[q];
   }
@@ -53,7 +53,7 @@ SHEARJAM_MULTIVERSION void rod_pairs(std::size_t k0, std::size_t k1, const PairI
     const std::size_t m = std::min(B, k1 - k);
     const std::int32_t *I = in.first + k, *J = in.nbr + k;
     detail::rod_load(m, I, J, in.x, in.y, in.ux, in.uy, in.a, in.R, s);
-    detail::rod_block(static_cast<int>(m), in.L, in.inv_L, in.gL, s.dx, s.dy, s.uxi, s.uyi, s.uxj,
+    detail::rod_block(static_cast<int>(m), in.b, s.dx, s.dy, s.uxi, s.uyi, s.uxj,
                       s.uyj, s.ai, s.aj, s.d, bfx, bfy, bti, btj, s.flag);
     for (std::size_t q = 0; q < m; ++q) {
       if (s.flag[q] != 2.0) [[likely]]
@@ -129,8 +129,7 @@ void compute_forces_threaded(const Particles& p, const Box& box, const NeighborL
   f.tally.assign(particle_tasks, ForceTotals{});
   const std::int32_t* start = nl.start().data();
   const PairInputs in{nl.first().data(), nl.nbr().data(), p.x.data(),  p.y.data(), p.R.data(),
-                      p.a.data(),        f.ux.data(),     f.uy.data(), box.L,      1.0 / box.L,
-                      box.gamma * box.L};
+                      p.a.data(),        f.ux.data(),     f.uy.data(), box.image()};
   const bool disks = f.disks;
 #pragma omp parallel num_threads(f.threads)
   {

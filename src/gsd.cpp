@@ -57,13 +57,13 @@ Chunk string_table(std::uint16_t id, const std::vector<std::string>& rows) {
 
 std::vector<Chunk> frame_chunks(const GsdFrame& f) {
   const std::size_t n = f.x.size();
-  const double L = f.L, g = f.gamma;
+  const double L = f.L, Ly = f.Ly > 0.0 ? f.Ly : f.L, g = f.gamma;
   std::vector<float> pos(3 * n), quat(4 * n);
   std::vector<std::uint32_t> typeid_(n);
   for (std::size_t i = 0; i < n; ++i) {
     // Centre the box on the origin and fold x along the lattice vector (L, 0) into the tilted
     // cell: -L/2 <= x - gamma y < L/2 (schema-hoomd.rst, particles/position).
-    const double yc = f.y[i] - 0.5 * L;
+    const double yc = f.y[i] - 0.5 * Ly;
     double xc = f.x[i] - 0.5 * L;
     xc -= L * std::floor((xc - g * yc) / L + 0.5);
     pos[3 * i] = static_cast<float>(xc);
@@ -87,7 +87,7 @@ std::vector<Chunk> frame_chunks(const GsdFrame& f) {
     }
     shapes.push_back(s.dump());
   }
-  const std::vector<float> box = {static_cast<float>(L), static_cast<float>(L), 0.0f,
+  const std::vector<float> box = {static_cast<float>(L), static_cast<float>(Ly), 0.0f,
                                   static_cast<float>(g), 0.0f, 0.0f};
   std::vector<Chunk> c;
   c.push_back(chunk(BOX, F32, 6, 1, box));
@@ -115,7 +115,8 @@ GsdFrame make_frame(const Particles& p, const Box& box, std::uint64_t step, doub
   GsdFrame f;
   f.step = step;
   f.strain = strain;
-  f.L = box.L;
+  f.L = box.Lx;
+  f.Ly = box.Ly;
   f.gamma = box.gamma;
   f.x = p.x;
   f.y = p.y;

@@ -113,13 +113,13 @@ GsdFrame read_gsd_frame(const std::string& path, std::int64_t index) {
   const auto step = r.read<std::uint64_t>(fr, "configuration/step", U64, 1, 1, false);
   f.step = step.empty() ? 0 : step[0];
   const auto box = r.read<float>(fr, "configuration/box", F32, 6, 1);
-  if (box[0] != box[1]) r.bad("box is not square (shearjam needs Lx = Ly)");
   auto d1 = [&](const char* name) {
     const auto v = r.read<double>(fr, name, F64, 1, 1, false);
     return v.empty() ? std::nan("") : v[0];
   };
   f.L = d1("log/shearjam/L");
   if (std::isnan(f.L)) f.L = box[0];
+  f.Ly = box[0] == box[1] ? f.L : static_cast<double>(box[1]);
   f.gamma = d1("log/shearjam/lees_edwards_offset");
   if (std::isnan(f.gamma)) f.gamma = box[3];
   f.strain = d1("log/shearjam/strain");
@@ -143,12 +143,12 @@ GsdFrame read_gsd_frame(const std::string& path, std::int64_t index) {
     // Another writer's file: convert the centred single-precision HOOMD chunks.
     const auto pos = r.read<float>(fr, "particles/position", F32, n, 3);
     const auto q = r.read<float>(fr, "particles/orientation", F32, n, 4, false);
-    Box b{f.L, f.gamma};
+    const Box b(f.L, f.Ly, f.gamma);
     f.x.resize(n);
     f.y.resize(n);
     f.theta.assign(n, 0.0);
     for (std::size_t i = 0; i < n; ++i) {
-      double x = pos[3 * i] + 0.5 * f.L, y = pos[3 * i + 1] + 0.5 * f.L;
+      double x = pos[3 * i] + 0.5 * f.L, y = pos[3 * i + 1] + 0.5 * f.Ly;
       b.wrap(x, y);
       f.x[i] = x;
       f.y[i] = y;
@@ -158,6 +158,8 @@ GsdFrame read_gsd_frame(const std::string& path, std::int64_t index) {
   // Values no configuration can hold: refused here rather than crashing whoever reads them.
   if (!(std::isfinite(f.L) && f.L > 0 && f.L <= kMaxBoxSide))
     r.bad(fmt::format("frame {}: box side {} is not a positive finite number (<= {:g})", fr, f.L, kMaxBoxSide));
+  if (!(std::isfinite(f.Ly) && f.Ly > 0 && f.Ly <= kMaxBoxSide))
+    r.bad(fmt::format("frame {}: box side Ly = {} is not a positive finite number (<= {:g})", fr, f.Ly, kMaxBoxSide));
   if (!std::isfinite(f.gamma) || !std::isfinite(f.strain))
     r.bad(fmt::format("frame {}: the Lees-Edwards offset or strain is not finite", fr));
   for (std::size_t i = 0; i < n; ++i) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 #include <fmt/format.h>
 #include <numbers>
 #include <vector>
@@ -16,7 +17,8 @@ void place_random(Particles& p, const Box& box, std::uint64_t seed, double min_g
                   std::int64_t max_tries) {
   Rng rng(seed);
   const std::size_t n = p.size();
-  const double L = box.L;
+  if (!box.is_square()) throw std::invalid_argument("place_random: the box must be square");
+  const double L = box.Lx;
   double amax = 0.0;
   for (double a : p.a) amax = std::max(amax, a);
   // Spines can only intersect when their centres are closer than a_i + a_j <= 2 amax, so a grid

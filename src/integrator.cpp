@@ -19,7 +19,11 @@ Mobility::Mobility(const Particles& p) : inv_area(p.size()), e(p.size()) {
 
 namespace {
 
-// overdamped_velocities for particles [b, e).
+// overdamped_velocities for particles [b, e). Pure = false: simple shear at `rate` (Eq. 18-19);
+// Pure = true: pure shear at eps_dot = `rate` in box units (no affine term; the host turns a rod
+// at -e eps_dot sin 2theta, drag_general.hpp). Separate instances, so that the simple-shear loop
+// is the one it always was.
+template <bool Pure>
 SHEARJAM_MULTIVERSION void velocities_range(const Particles& p, const Mobility& m,
                                             const ForceField& f, double rate, std::size_t b,
                                             std::size_t e_, double* __restrict vx,
@@ -34,26 +38,40 @@ SHEARJAM_MULTIVERSION void velocities_range(const Particles& p, const Mobility& 
   const double disks = f.disks ? 0.0 : 1.0;
   for (std::size_t i = b; i < e_; ++i) {
     const double inv_a = inv_area[i];
-    vx[i] = rate * y[i] + fx[i] * inv_a;
-    vy[i] = fy[i] * inv_a;
-    // f(theta) of Eq. 15 with cos 2theta = ux^2 - uy^2 from the pair loop's spine directions
-    // (unset for disks, whose f is 1/2).
-    const double c2 = disks * (ux[i] * ux[i] - uy[i] * uy[i]);
-    w[i] = -rate * drag_f_e(c2, e[i]) + tau[i] * inv_a / I[i];
+    if constexpr (Pure) {
+      vx[i] = fx[i] * inv_a;
+      vy[i] = fy[i] * inv_a;
+      // sin 2theta = 2 ux uy from the pair loop's spine directions (unset for disks: e = 0)
+      const double s2 = disks * (2.0 * ux[i] * uy[i]);
+      w[i] = -rate * e[i] * s2 + tau[i] * inv_a / I[i];
+    } else {
+      vx[i] = rate * y[i] + fx[i] * inv_a;
+      vy[i] = fy[i] * inv_a;
+      // f(theta) of Eq. 15 with cos 2theta = ux^2 - uy^2 from the pair loop's spine directions
+      // (unset for disks, whose f is 1/2).
+      const double c2 = disks * (ux[i] * ux[i] - uy[i] * uy[i]);
+      w[i] = -rate * drag_f_e(c2, e[i]) + tau[i] * inv_a / I[i];
+    }
   }
 }
 
 } // namespace
 
 void overdamped_velocities(const Particles& p, const Mobility& m, const ForceField& f,
-                           double rate, double* vx, double* vy, double* w, int threads) {
+                           double rate, double* vx, double* vy, double* w, int threads,
+                           double pure_rate) {
   for_chunks(p.size(), threads, [&](std::size_t b, std::size_t e) {
-    velocities_range(p, m, f, rate, b, e, vx, vy, w);
+    if (pure_rate != 0.0)
+      velocities_range<true>(p, m, f, pure_rate, b, e, vx, vy, w);
+    else
+      velocities_range<false>(p, m, f, rate, b, e, vx, vy, w);
   });
 }
 
 Heun::Heun(double dt, const Flow& flow, const Particles& p)
     : dt_(dt), flow_(flow), rate_scale_(flow_rate_scale(flow)), shear_(flow_is_shear(flow)),
+      samples_(flow_samples(flow)),
+      pure_rate_(std::holds_alternative<PureShear>(flow) ? std::get<PureShear>(flow).rate : 0.0),
       mob_(p) {
   const std::size_t n = p.size();
   f_.resize(n);
@@ -73,25 +91,37 @@ void Heun::begin(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sampl
   if (p.size() != mob_.inv_area.size())
     throw std::invalid_argument("Heun: particles differ from those it was built for");
   if (!shear_) {
-    if (sample)
-      throw std::logic_error("Heun: sampling needs a shear flow (the observables are those of "
-                             "simple shear)");
-    if (!(L0_ > 0.0)) throw std::logic_error("Heun: compression without set_box_length_origin");
-    box.L = box_length_at(n);
+    if (sample && !samples_)
+      throw std::logic_error("Heun: sampling needs a flow with a deviatoric strain rate (not "
+                             "isotropic compression)");
+    if (!(L0_ > 0.0)) throw std::logic_error("Heun: a deforming box without set_box_length_origin");
+    set_box_sides(box, n);
   }
   const double g = box_strain_at(n);
   box.gamma = lees_edwards_offset(g);
   nl.update(p, box, g);
-  compute_forces(p, box, nl, f_, tot_, sample != nullptr || !shear_,
+  // (compression: the totals always, for the caller's pressure threshold)
+  compute_forces(p, box, nl, f_, tot_, sample != nullptr || !samples_,
                  sample && sampler ? sampler->records() : nullptr);
   check_crossed(n);
-  // Under compression, in box units the host flow drops out and exerts no torque: the
-  // velocities are the non-affine ones, those of zero shear rate.
+  // Under compression and pure shear, in box units the host's affine motion drops out: the
+  // velocities are the non-affine ones (pure shear still turns the rods).
   const double rate = shear_ ? rate_at(n) : 0.0;
-  overdamped_velocities(p, mob_, f_, rate, vx1_.data(), vy1_.data(), w1_.data(), threads_);
-  if (sample && sampler)
-    sampler->measure(p, box, tot_, w1_.data(), rate, rate_scale_, strain_at(n), *sample);
-  else if (sample) measure(p, box, tot_, w1_.data(), rate, rate_scale_, strain_at(n), *sample);
+  overdamped_velocities(p, mob_, f_, rate, vx1_.data(), vy1_.data(), w1_.data(), threads_,
+                        pure_rate_);
+  if (!sample) return;
+  const VelocityGradient G = pure_rate_ != 0.0 ? VelocityGradient::pure_shear(pure_rate_)
+                                               : VelocityGradient::simple_shear(rate);
+  if (sampler)
+    sampler->measure(p, box, tot_, w1_.data(), G, rate_scale_, strain_at(n), *sample);
+  else
+    measure(p, box, tot_, w1_.data(), G, rate_scale_, strain_at(n), *sample);
+}
+
+void Heun::set_box_sides(Box& box, std::int64_t n) const {
+  const BoxScale s = flow_box_scale(flow_, n, dt_);
+  box.Lx = L0_ * s.x;
+  box.Ly = L0_ * s.y;
 }
 
 void Heun::sample_only(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample& sample,
@@ -132,12 +162,13 @@ SHEARJAM_MULTIVERSION std::size_t correct_scaled(std::size_t n, double h, double
   return nonfinite;
 }
 
-// How many particles are outside the primary cell [0, L)^2.
-SHEARJAM_MULTIVERSION std::size_t count_outside(std::size_t n, double L, const double* __restrict x,
+// How many particles are outside the primary cell [0, Lx) x [0, Ly).
+SHEARJAM_MULTIVERSION std::size_t count_outside(std::size_t n, double Lx, double Ly,
+                                                const double* __restrict x,
                                                 const double* __restrict y) {
   std::size_t out = 0;
   for (std::size_t i = 0; i < n; ++i)
-    out += (y[i] < 0.0) | (y[i] >= L) | (x[i] < 0.0) | (x[i] >= L);
+    out += (y[i] < 0.0) | (y[i] >= Ly) | (x[i] < 0.0) | (x[i] >= Lx);
   return out;
 }
 
@@ -145,11 +176,11 @@ SHEARJAM_MULTIVERSION std::size_t count_outside(std::size_t n, double L, const d
 
 void Heun::wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g) {
   const std::size_t np = p.size();
-  const double L = box.L;
-  if (count_outside(np, L, p.x.data(), p.y.data()) == 0) return;
+  const double Lx = box.Lx, Ly = box.Ly;
+  if (count_outside(np, Lx, Ly, p.x.data(), p.y.data()) == 0) return;
   for (std::size_t i = 0; i < np; ++i) {
     double x = p.x[i], y = p.y[i];
-    if (y < 0.0 || y >= L || x < 0.0 || x >= L) {
+    if (y < 0.0 || y >= Ly || x < 0.0 || x >= Lx) {
       const Box::Shift sh = box.wrap(x, y);
       nl.on_wrap(i, sh.ny, sh.nx, box, g);
       p.x[i] = x;
@@ -160,28 +191,32 @@ void Heun::wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g
 
 void Heun::finish(Particles& p, Box& box, NeighborList& nl, std::int64_t n) {
   const std::size_t np = p.size();
-  // shear: the box is fixed; compression: it shrinks by lambda over the step (box units)
-  const double L1 = shear_ ? box.L : box_length_at(n + 1), lambda = shear_ ? 1.0 : L1 / box.L;
+  // shear: the box is fixed; compression and pure shear: its sides change by lambda_x, lambda_y
+  // over the step (box units)
+  Box b1 = box;
+  if (!shear_) set_box_sides(b1, n + 1);
+  const double lx = shear_ ? 1.0 : b1.Lx / box.Lx, ly = shear_ ? 1.0 : b1.Ly / box.Ly;
   for_chunks(np, threads_, [&](std::size_t b, std::size_t e) {
-    predict_scaled(e - b, dt_, lambda, p.x.data() + b, x0_.data() + b, vx1_.data() + b);
-    predict_scaled(e - b, dt_, lambda, p.y.data() + b, y0_.data() + b, vy1_.data() + b);
+    predict_scaled(e - b, dt_, lx, p.x.data() + b, x0_.data() + b, vx1_.data() + b);
+    predict_scaled(e - b, dt_, ly, p.y.data() + b, y0_.data() + b, vy1_.data() + b);
     predict_scaled(e - b, dt_, 1.0, p.theta.data() + b, th0_.data() + b, w1_.data() + b);
   });
-  box.L = L1;
+  box.Lx = b1.Lx;
+  box.Ly = b1.Ly;
   const double g1 = box_strain_at(n + 1);
   box.gamma = lees_edwards_offset(g1);
   nl.update(p, box, g1);
   compute_forces(p, box, nl, f_, tot_, false);
   check_crossed(n);
   overdamped_velocities(p, mob_, f_, shear_ ? rate_at(n + 1) : 0.0, vx2_.data(), vy2_.data(),
-                        w2_.data(), threads_);
+                        w2_.data(), threads_, pure_rate_);
   const double h = 0.5 * dt_;
   const std::int64_t nonfinite =
       count_chunks(np, threads_, [&](std::size_t b, std::size_t e) {
         const std::size_t m = e - b;
-        std::size_t bad = correct_scaled(m, h, lambda, p.x.data() + b, x0_.data() + b,
+        std::size_t bad = correct_scaled(m, h, lx, p.x.data() + b, x0_.data() + b,
                                          vx1_.data() + b, vx2_.data() + b);
-        bad += correct_scaled(m, h, lambda, p.y.data() + b, y0_.data() + b, vy1_.data() + b,
+        bad += correct_scaled(m, h, ly, p.y.data() + b, y0_.data() + b, vy1_.data() + b,
                               vy2_.data() + b);
         bad += correct_scaled(m, h, 1.0, p.theta.data() + b, th0_.data() + b, w1_.data() + b,
                               w2_.data() + b);

@@ -51,9 +51,9 @@ nlohmann::json packing_statistics(const Particles& p, const Box& box, NeighborLi
   auto per_nr = [&](double z) {
     return s.nonrattlers > 0 ? nlohmann::json(z / s.nonrattlers) : nlohmann::json();
   };
-  return {{"phi", phi_of(p, box.L)},
+  return {{"phi", phi_of(p, box.Lx)},
           {"energy_per_particle", tot.energy / n},
-          {"pressure", 0.5 * (tot.virial[0] + tot.virial[3]) / (box.L * box.L)},
+          {"pressure", 0.5 * (tot.virial[0] + tot.virial[3]) / box.area()},
           {"contacts", tot.contacts},
           {"Z", 2.0 * wsum / n},
           {"Z_J", per_nr(s.z_nr)},
@@ -161,7 +161,7 @@ public:
     }
     if (fr.x.size() != b.p.size())
       throw CheckpointError(fmt::format("checkpoint {}: particle count differs from system.N", js.string()));
-    b.box.L = fr.L;
+    b.box.set_square(fr.L);
     b.p.x = fr.x;
     b.p.y = fr.y;
     b.p.theta = fr.theta;
@@ -191,9 +191,9 @@ void start_dir(const fs::path& dir, const JamOptions& opt, std::optional<DirLock
 void random_start(const Config& c, Boundary& b) {
   b.st.phi = c.jam.phi_init;
   b.st.dphi = c.jam.dphi;
-  b.box.L = box_length_for(b.p, c.jam.phi_init);
+  b.box.set_square(box_length_for(b.p, c.jam.phi_init));
   const NeighborList probe(default_skin(c.system.alpha));
-  if (!(probe.list_range(b.p) < 0.5 * b.box.L))
+  if (!(probe.list_range(b.p) < 0.5 * b.box.Lx))
     throw ConfigError(fmt::format("config: system.N = {} is too small for alpha = {} at "
                                   "jam.phi_init = {}: the box side must exceed twice the "
                                   "interaction range (allowed: larger N)",

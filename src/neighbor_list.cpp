@@ -40,6 +40,24 @@ SHEARJAM_MULTIVERSION std::int64_t count_moved(std::size_t b, std::size_t e, dou
   return over;
 }
 
+// The same for a box scaled by (lx, ly) since the build (no Lees-Edwards strain):
+// eps_i = |r_i - Lambda r_ref,i| + a_i |dtheta_i|.
+SHEARJAM_MULTIVERSION std::int64_t count_moved_scaled(std::size_t b, std::size_t e, double lx,
+                                                      double ly, double thresh, const Particles& p,
+                                                      const double* __restrict xr,
+                                                      const double* __restrict yr,
+                                                      const double* __restrict thr) {
+  const double *__restrict x = p.x.data(), *__restrict y = p.y.data(),
+               *__restrict th = p.theta.data(), *__restrict a = p.a.data();
+  std::int64_t over = 0;
+  for (std::size_t i = b; i < e; ++i) {
+    const double dx = x[i] - lx * xr[i], dy = y[i] - ly * yr[i];
+    const double eps = std::sqrt(dx * dx + dy * dy) + a[i] * std::abs(th[i] - thr[i]);
+    over += !(eps < thresh);
+  }
+  return over;
+}
+
 } // namespace
 
 bool NeighborList::valid(const Particles& p, double gamma_total) const {
@@ -53,24 +71,28 @@ bool NeighborList::valid(const Particles& p, double gamma_total) const {
          }) == 0;
 }
 
-bool NeighborList::valid_scaled(const Particles& p, double L) const {
-  const double lambda = L / L_ref_, shrink = std::max(0.0, 1.0 - lambda);
-  double eps = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double dx = p.x[i] - lambda * xr_[i], dy = p.y[i] - lambda * yr_[i];
-    eps = std::max(eps, std::sqrt(dx * dx + dy * dy) + p.a[i] * std::abs(p.theta[i] - thr_[i]));
-  }
-  return shrink * list_range(p) / lambda + 2.0 * eps < skin_;
+bool NeighborList::valid_scaled(const Particles& p, const Box& box) const {
+  const double lx = box.Lx / Lx_ref_, ly = box.Ly / Ly_ref_;
+  const double shrink = lx == ly ? std::max(0.0, 1.0 - lx)
+                                 : std::max(std::abs(lx - 1.0), std::abs(ly - 1.0));
+  if (!(range_ > 0.0)) range_ = list_range(p); // constant for the particles: once per build
+  // Valid when shrink range / lambda_min + 2 max_i eps_i < skin, i.e. every eps_i below:
+  const double thresh = 0.5 * (skin_ - shrink * range_ / std::min(lx, ly));
+  if (!(thresh > 0.0)) return false;
+  return count_chunks(p.size(), threads_, [&](std::size_t b, std::size_t e) {
+           return count_moved_scaled(b, e, lx, ly, thresh, p, xr_.data(), yr_.data(),
+                                     thr_.data());
+         }) == 0;
 }
 
 void NeighborList::on_wrap(std::size_t i, double ny, double nx, const Box& box,
                            double gamma_total) {
-  // The particle moved by S = (-ny gamma L - nx L, -ny L). Shift the reference by S mapped back
-  // through the affine deformation since the build (shear dgamma, box side L_ref -> L) so the
-  // non-affine displacement is unchanged. (With L == L_ref, the shear case, L_ref is box.L.)
-  const double dg = gamma_total - gamma_ref_, L = L_ref_;
-  yr_[i] -= ny * L;
-  xr_[i] += -ny * box.gamma * L - nx * L + dg * ny * L;
+  // The particle moved by S = (-ny gamma Ly - nx Lx, -ny Ly). Shift the reference by S mapped
+  // back through the affine deformation since the build (shear dgamma, box sides L_ref -> L) so
+  // the non-affine displacement is unchanged. (For shear, L_ref is the box's L.)
+  const double dg = gamma_total - gamma_ref_, Lx = Lx_ref_, Ly = Ly_ref_;
+  yr_[i] -= ny * Ly;
+  xr_[i] += -ny * box.gamma * Ly - nx * Lx + dg * ny * Ly;
 }
 
 void NeighborList::fill_first() {
@@ -96,7 +118,9 @@ void NeighborList::build(const Particles& p, const Box& box, double gamma_total)
   built_ = true;
   ++builds_;
   gamma_ref_ = gamma_total;
-  L_ref_ = box.L;
+  Lx_ref_ = box.Lx;
+  Ly_ref_ = box.Ly;
+  range_ = -1.0;
   xr_ = p.x;
   yr_ = p.y;
   thr_ = p.theta;
@@ -123,9 +147,9 @@ void NeighborList::build(const Particles& p, const Box& box, double gamma_total)
 
   // Cells in sheared coordinates (sx = x - gamma y): a pair within rc has |dsy| <= rc and
   // |dsx| <= rc sqrt(1 + gamma^2), so 3x3 cells of at least that size cover it.
-  const double L = box.L;
-  const int ncy = static_cast<int>(std::floor(L / rc));
-  const int ncx = static_cast<int>(std::floor(L / (rc * std::sqrt(1.0 + box.gamma * box.gamma))));
+  const double Lx = box.Lx, Ly = box.Ly;
+  const int ncy = static_cast<int>(std::floor(Ly / rc));
+  const int ncx = static_cast<int>(std::floor(Lx / (rc * std::sqrt(1.0 + box.gamma * box.gamma))));
   if (ncx < 3 || ncy < 3) {
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = i + 1; j < n; ++j)
@@ -140,11 +164,11 @@ void NeighborList::build(const Particles& p, const Box& box, double gamma_total)
   cell_next_.assign(n, -1);
   cell_of_.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
-    double sy = p.y[i] - std::floor(p.y[i] / L) * L;
+    double sy = p.y[i] - std::floor(p.y[i] / Ly) * Ly;
     double sx = p.x[i] - box.gamma * p.y[i];
-    sx -= std::floor(sx / L) * L;
-    int cx = std::min(static_cast<int>(sx / L * ncx), ncx - 1);
-    int cy = std::min(static_cast<int>(sy / L * ncy), ncy - 1);
+    sx -= std::floor(sx / Lx) * Lx;
+    int cx = std::min(static_cast<int>(sx / Lx * ncx), ncx - 1);
+    int cy = std::min(static_cast<int>(sy / Ly * ncy), ncy - 1);
     const auto c = static_cast<std::int32_t>(cy * ncx + cx);
     cell_of_[i] = c;
     cell_next_[i] = cell_head_[c];

@@ -4,20 +4,27 @@
 #include <numbers>
 
 #include "shearjam/drag.hpp"
+#include "shearjam/drag_general.hpp"
 #include "shearjam/trig.hpp"
 
 namespace shearjam {
 
 void measure(const Particles& p, const Box& box, const ForceTotals& tot, const double* omega,
-             double rate, double rate_scale, double strain, Sample& out) {
+             const VelocityGradient& G, double rate_scale, double strain, Sample& out) {
   const std::size_t n = p.size();
-  const double inv_area = 1.0 / (box.L * box.L);
+  const double inv_area = 1.0 / box.area();
+  // Simple shear through Eq. 22 as written (the bits of every steady run), others through the
+  // general moment (drag_general.hpp; the same numbers for simple shear up to round-off).
+  const bool simple = G.xx == 0.0 && G.yx == 0.0 && G.yy == 0.0;
   out.strain = strain;
   for (int k = 0; k < 4; ++k) out.p_el[k] = tot.virial[k] * inv_area;
   double sdis[4] = {0, 0, 0, 0}, c2 = 0.0, s2 = 0.0, wsum = 0.0;
   for (std::size_t i = 0; i < n; ++i) {
     double m[4];
-    drag_moment(omega[i], p.theta[i], rate, p.area[i], p.I[i], p.dI[i], m);
+    if (simple)
+      drag_moment(omega[i], p.theta[i], G.xy, p.area[i], p.I[i], p.dI[i], m);
+    else
+      drag_moment(G, omega[i], p.theta[i], p.area[i], p.I[i], p.dI[i], m);
     for (int k = 0; k < 4; ++k) sdis[k] += m[k];
     double s2i, c2i;
     sin_cos(2.0 * p.theta[i], s2i, c2i);
@@ -56,8 +63,11 @@ StressDerived derive_stress(const double pt[4], double rate) {
   d.sigma = std::sqrt(0.25 * (pxx - pyy) * (pxx - pyy) + pxy * pxy);
   d.sigma_xy = -pxy;
   d.N1 = pyy - pxx;
-  // Eq. 27; atan keeps theta_- in (-90, 90) degrees.
-  d.theta_minus_deg = std::atan((0.5 * (pyy - pxx) - d.sigma) / pxy) * 180.0 / std::numbers::pi;
+  // Eq. 27; atan keeps theta_- in (-90, 90) degrees. With pxy = 0 exactly (pure shear of a
+  // symmetric configuration) the quotient is 0/0 or +-inf: the eigenvector is then an axis.
+  d.theta_minus_deg = pxy == 0.0 ? (pyy >= pxx ? 0.0 : 90.0)
+                                 : std::atan((0.5 * (pyy - pxx) - d.sigma) / pxy) * 180.0 /
+                                       std::numbers::pi;
   d.eta = d.sigma / rate;
   d.eta_p = d.p / rate;
   d.mu = d.sigma / d.p;

@@ -23,12 +23,12 @@ inline constexpr std::size_t kPairBlock = 64;
 __attribute__((always_inline)) inline std::int64_t
 disk_block(std::size_t m, const std::int32_t* __restrict I, const std::int32_t* __restrict J,
            const double* __restrict x, const double* __restrict y, const double* __restrict R,
-           double L, double inv_L, double gL, double* __restrict gx, double* __restrict gy) {
+           ImageBox b, double* __restrict gx, double* __restrict gy) {
   std::int64_t coincident = 0;
   for (std::size_t q = 0; q < m; ++q) {
     const std::int32_t i = I[q], j = J[q];
     double dx = x[i] - x[j], dy = y[i] - y[j];
-    Box::minimum_image(dx, dy, L, inv_L, gL);
+    Box::minimum_image(dx, dy, b);
     const double r2 = dx * dx + dy * dy;
     const double c = harmonic_contact(r2, std::max(std::sqrt(r2), 1e-300), R[i] + R[j]).c;
     gx[q] = c * dx;
@@ -40,11 +40,11 @@ disk_block(std::size_t m, const std::int32_t* __restrict I, const std::int32_t* 
 
 // The first coincident pair of a block in pair order, counted into tot (a blow-up: no normal).
 inline void locate_coincident(std::size_t m, const std::int32_t* I, const std::int32_t* J,
-                              const double* x, const double* y, double L, double inv_L, double gL,
+                              const double* x, const double* y, ImageBox b,
                               ForceTotals& tot) {
   for (std::size_t q = 0; q < m; ++q) {
     double dx = x[I[q]] - x[J[q]], dy = y[I[q]] - y[J[q]];
-    Box::minimum_image(dx, dy, L, inv_L, gL);
+    Box::minimum_image(dx, dy, b);
     if (dx * dx + dy * dy == 0.0 && tot.crossed++ == 0) {
       tot.crossed_i = I[q];
       tot.crossed_j = J[q];
@@ -80,7 +80,7 @@ rod_load(std::size_t m, const std::int32_t* __restrict I, const std::int32_t* __
 
 // The vectorisable part of a rod block: spine distance and force of each loaded pair.
 __attribute__((always_inline)) inline void
-rod_block(int m, double L, double inv_L, double gL, double* __restrict bdx, double* __restrict bdy,
+rod_block(int m, ImageBox b, double* __restrict bdx, double* __restrict bdy,
           const double* __restrict buxi, const double* __restrict buyi,
           const double* __restrict buxj, const double* __restrict buyj,
           const double* __restrict bai, const double* __restrict baj, const double* __restrict bd,
@@ -88,7 +88,7 @@ rod_block(int m, double L, double inv_L, double gL, double* __restrict bdx, doub
           double* __restrict btj, double* __restrict bflag) {
   for (int q = 0; q < m; ++q) {
     double dx = bdx[q], dy = bdy[q];
-    Box::minimum_image(dx, dy, L, inv_L, gL);
+    Box::minimum_image(dx, dy, b);
     bdx[q] = dx;
     bdy[q] = dy;
     // spine_distance() written out with selects only (no branch, so the loop vectorises);

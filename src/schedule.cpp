@@ -9,6 +9,7 @@ namespace shearjam {
 
 Flow flow_of(const Config& c) {
   if (c.shear.oscillatory()) return OscillatoryShear{c.shear.amplitude, c.shear.period};
+  if (c.shear.pure()) return PureShear{c.shear.rate};
   return SteadyShear{c.shear.rate};
 }
 

@@ -15,7 +15,8 @@ std::int64_t steps_for(double strain, double rate, double dt) {
 
 namespace {
 
-// Minimum imaging is exact only for separations below L/2.
+// Minimum imaging is exact only for separations below half the shorter side: L/2 for the
+// square box, L exp(-strain)/2 at the end of pure shear (the box's y side shrinks).
 void check_box(const Config& c, const NeighborList& nl, const Particles& p, double L) {
   const double range = nl.list_range(p);
   if (!(range < 0.5 * L))
@@ -23,6 +24,14 @@ void check_box(const Config& c, const NeighborList& nl, const Particles& p, doub
         "config: system.N = {} is too small for alpha = {} at phi = {}: the box side L = {:.3f} "
         "must exceed twice the interaction range {:.3f} (allowed: larger N or smaller alpha)",
         c.system.N, c.system.alpha, c.system.phi, L, range));
+  if (!c.shear.pure()) return;
+  const double max_strain = std::log(L / (2.0 * range));
+  if (!(c.shear.strain < max_strain))
+    throw ConfigError(fmt::format(
+        "config: shear.strain = {} is out of range for pure shear of this system (allowed: "
+        "strain < ln(L / 2 range) = {:.4f}: the box's y side L exp(-strain) must exceed twice "
+        "the interaction range {:.3f}; L = {:.3f}; larger N reaches further)",
+        c.shear.strain, max_strain, range, L));
 }
 
 // Files from other writers carry single-precision boxes and shapes: agreement to 1e-6 relative.
@@ -51,12 +60,21 @@ void init_from_file(const Config& c, Particles& p, Box& box, Heun& heun) {
           "radius_ratio = {} give (allowed: a file written for the same alpha and radius_ratio)",
           key, i, c.system.alpha, c.system.radius_ratio));
   }
-  if (!close_to(f.L, box.L))
+  if (!close_to(f.Ly, f.L))
+    throw ConfigError(fmt::format("config: {}: its box is {} x {}, not square (allowed: a square "
+                                  "box; pure shear's final frames are not starting points)",
+                                  key, f.L, f.Ly));
+  if (!close_to(f.L, box.Lx))
     throw ConfigError(fmt::format("config: {}: its box side L = {} does not match system.phi = {} "
                                   "(L = {}; allowed: the file's packing fraction)",
-                                  key, f.L, c.system.phi, box.L));
+                                  key, f.L, c.system.phi, box.Lx));
   if (!(std::abs(f.gamma) <= 0.5))
     throw ConfigError(fmt::format("config: {}: Lees-Edwards offset {} outside [-1/2, 1/2]", key, f.gamma));
+  if (c.shear.pure() && f.gamma != 0.0)
+    throw ConfigError(fmt::format("config: {}: Lees-Edwards offset {}; shear.protocol = \"pure\" "
+                                  "needs a configuration without one (allowed: offset 0, e.g. a "
+                                  "packing from shearjam jam, or a random start)",
+                                  key, f.gamma));
   box.gamma = f.gamma;
   heun.set_box_strain_origin(f.gamma);
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -78,9 +96,10 @@ System::System(const Config& c, double skin)
                                 c.system.radius_ratio)),
       nlist(skin > 0 ? skin : default_skin(c.system.alpha)),
       heun(c.integrator.dt, flow_of(c), particles), sampler(c.system.alpha) {
-  box.L = box_length_for(particles, c.system.phi);
+  box.set_square(box_length_for(particles, c.system.phi));
   box.gamma = 0.0;
-  check_box(c, nlist, particles, box.L);
+  check_box(c, nlist, particles, box.Lx);
+  heun.set_box_length_origin(box.Lx); // used by flows that deform the box
   if (c.init.from.empty()) {
     place_random(particles, box, static_cast<std::uint64_t>(c.system.seed), kPlacementGap);
     if (c.system.N >= kRowOrderMin) order_by_rows(particles, nlist.list_range(particles));
@@ -93,8 +112,10 @@ System::System(const Config& c, const RunState& s, double skin)
       heun(c.integrator.dt, flow_of(c), particles), sampler(c.system.alpha), step(s.step) {
   if (particles.size() != static_cast<std::size_t>(c.system.N))
     throw CheckpointError("checkpoint: particle count differs from system.N");
-  box.L = s.L;
+  box.Lx = s.Lx;
+  box.Ly = s.Ly;
   box.gamma = s.gamma;
+  heun.set_box_length_origin(s.L0);
   heun.set_box_strain_origin(s.box_strain_origin);
   nlist.restore(s.nlist);
   reorder_epoch_ = nlist.builds() / kReorderEvery;
@@ -113,8 +134,10 @@ RunState System::state() const {
   s.step = step;
   s.box_strain_origin = heun.box_strain_origin();
   s.particles = particles;
-  s.L = box.L;
+  s.Lx = box.Lx;
+  s.Ly = box.Ly;
   s.gamma = box.gamma;
+  s.L0 = heun.box_length_origin();
   s.nlist = nlist.state();
   return s;
 }

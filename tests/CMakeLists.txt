@@ -22,6 +22,7 @@ add_executable(shearjam_unit_tests
   unit/test_flow.cpp
   unit/test_threads.cpp
   unit/test_reorder.cpp
+  unit/test_pure_shear.cpp
 )
 target_include_directories(shearjam_unit_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(shearjam_unit_tests PRIVATE

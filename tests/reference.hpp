@@ -91,8 +91,8 @@ inline Vec2 image_separation(const shearjam::Particles& p, const shearjam::Box& 
   double b2 = INFINITY;
   for (int n2 = -2; n2 <= 2; ++n2)
     for (int n1 = -2; n1 <= 2; ++n1) {
-      const double dx = p.x[i] - p.x[j] + n1 * box.L + n2 * box.gamma * box.L;
-      const double dy = p.y[i] - p.y[j] + n2 * box.L;
+      const double dx = p.x[i] - p.x[j] + n1 * box.Lx + n2 * box.gamma * box.Ly;
+      const double dy = p.y[i] - p.y[j] + n2 * box.Ly;
       if (dx * dx + dy * dy < b2) {
         b2 = dx * dx + dy * dy;
         best = {dx, dy};

@@ -1,7 +1,9 @@
 #pragma once
-// Square periodic box of side L with Lees-Edwards boundaries (paper Sec. II A, Fig. 2).
-// The image of a point at y + L is shifted in x by gamma * L, where gamma is the Lees-Edwards
-// offset strain, kept in (-1/2, 1/2]; the total strain is tracked by the caller.
+// Periodic box Lx x Ly with Lees-Edwards boundaries (paper Sec. II A, Fig. 2). The image of a
+// point at y + Ly is shifted in x by gamma * Ly, where gamma is the Lees-Edwards offset strain,
+// kept in (-1/2, 1/2]; the total strain is tracked by the caller. Simple shear and compression
+// keep the box square (Lx = Ly); pure shear stretches it along x and shrinks it along y
+// (flow.hpp), with gamma = 0.
 #include <cmath>
 
 namespace shearjam {
@@ -11,20 +13,40 @@ struct Vec2 {
   double y = 0.0;
 };
 
+// The box constants of the pair loops, precomputed once per evaluation: passed by value so that
+// every kernel holds them in registers.
+struct ImageBox {
+  double Lx, inv_Lx, Ly, inv_Ly, gL; // gL = gamma Ly, the Lees-Edwards offset (2R_s)
+};
+
 struct Box {
-  double L = 1.0;     // side length, units of 2R_s; L > 0
+  double Lx = 1.0;    // side along x, units of 2R_s; > 0
+  double Ly = 1.0;    // side along y; > 0
   double gamma = 0.0; // Lees-Edwards offset strain, in (-1/2, 1/2]
 
-  // Minimum-image separation of (dx, dy), in place. Exact whenever the true minimum image is
-  // shorter than L/2 (the image lattice has shortest vector L), for any |gamma| <= 1/2 + eps.
-  void minimum_image(double& dx, double& dy) const { minimum_image(dx, dy, L, 1.0 / L, gamma * L); }
+  Box() = default;
+  // All three explicitly (no two-argument form that could silently read gamma as Ly).
+  Box(double lx, double ly, double g) : Lx(lx), Ly(ly), gamma(g) {}
+  static Box square(double L, double g = 0.0) { return Box(L, L, g); }
+  void set_square(double L) { Lx = Ly = L; }
+  bool is_square() const { return Lx == Ly; }
+  double area() const { return Lx * Ly; }
+  double min_side() const { return Lx < Ly ? Lx : Ly; }
 
-  // The same with 1/L and gamma L precomputed, for the pair loop.
-  static void minimum_image(double& dx, double& dy, double L, double inv_L, double gamma_L) {
-    const double ny = round_nearest(dy * inv_L);
-    dy -= ny * L;
-    dx -= ny * gamma_L;
-    dx -= round_nearest(dx * inv_L) * L;
+  ImageBox image() const { return {Lx, 1.0 / Lx, Ly, 1.0 / Ly, gamma * Ly}; }
+
+  // Minimum-image separation of (dx, dy), in place. Exact whenever the true minimum image is
+  // shorter than min(Lx, Ly)/2 (for a square box the image lattice has shortest vector L), for
+  // any |gamma| <= 1/2 + eps.
+  void minimum_image(double& dx, double& dy) const { minimum_image(dx, dy, image()); }
+
+  // The same with the constants precomputed, for the pair loops (with Lx = Ly: the operations,
+  // and so the bits, of the square box's original code).
+  static void minimum_image(double& dx, double& dy, ImageBox b) {
+    const double ny = round_nearest(dy * b.inv_Ly);
+    dy -= ny * b.Ly;
+    dx -= ny * b.gL;
+    dx -= round_nearest(dx * b.inv_Lx) * b.Lx;
   }
 
   // Round to nearest, ties to even, exactly like nearbyint for |x| < 2^51, in two additions:
@@ -35,27 +57,27 @@ struct Box {
     return (x + kMagic) - kMagic;
   }
 
-  // Lattice periods removed by wrap(): the point moved by (-ny gamma L - nx L, -ny L).
+  // Lattice periods removed by wrap(): the point moved by (-ny gamma Ly - nx Lx, -ny Ly).
   struct Shift {
     double ny = 0.0, nx = 0.0;
   };
 
-  // Wraps a position into the primary cell 0 <= y < L, 0 <= x < L (in place). Crossing the
-  // top or bottom edge shifts x by the Lees-Edwards offset. Round-off that would leave y == L
+  // Wraps a position into the primary cell 0 <= y < Ly, 0 <= x < Lx (in place). Crossing the
+  // top or bottom edge shifts x by the Lees-Edwards offset. Round-off that would leave y == Ly
   // is absorbed so that the half-open interval always holds.
   Shift wrap(double& x, double& y) const {
     Shift s;
-    s.ny = std::floor(y / L);
-    y -= s.ny * L;
-    if (y >= L) {
-      y -= L;
+    s.ny = std::floor(y / Ly);
+    y -= s.ny * Ly;
+    if (y >= Ly) {
+      y -= Ly;
       s.ny += 1.0;
     }
-    x -= s.ny * gamma * L;
-    s.nx = std::floor(x / L);
-    x -= s.nx * L;
-    if (x >= L) {
-      x -= L;
+    x -= s.ny * gamma * Ly;
+    s.nx = std::floor(x / Lx);
+    x -= s.nx * Lx;
+    if (x >= Lx) {
+      x -= Lx;
       s.nx += 1.0;
     }
     return s;

@@ -23,16 +23,18 @@ class CheckpointError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// 2: contact statistics; 3: particle tags (reorder.hpp). Version 2 files are still read (tags
-// empty: the identity).
-inline constexpr std::uint32_t kCheckpointVersion = 3;
+// 2: contact statistics; 3: particle tags (reorder.hpp); 4: rectangular boxes (pure shear: Ly,
+// the box origin L0 and the list's box at its build). Versions 2 and 3 are still read (tags
+// empty: the identity; a square box that never changed).
+inline constexpr std::uint32_t kCheckpointVersion = 4;
 
 struct RunState {
   std::string config_toml;  // resolved configuration of the run (to_toml)
   std::int64_t step = 0;    // Heun steps done
   double box_strain_origin = 0.0; // Lees-Edwards strain of the starting configuration
   Particles particles;
-  double L = 0.0, gamma = 0.0; // box
+  double Lx = 0.0, Ly = 0.0, gamma = 0.0; // box
+  double L0 = 0.0; // side of the square box at step 0 (flows that deform the box), else 0
   NeighborList::State nlist;
   std::vector<Sample> samples;   // every sample so far, in order
   GsdFileState trajectory;       // trajectory.gsd as of this step (frames = 0: none)

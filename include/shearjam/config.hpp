@@ -36,17 +36,19 @@ struct SystemConfig {
 };
 
 struct ShearConfig {
-  // "steady": gamma = rate t; "oscillatory": gamma = amplitude sin(2 pi t / period)
+  // "steady": gamma = rate t; "oscillatory": gamma = amplitude sin(2 pi t / period);
+  // "pure": extension along x, compression along y, Hencky strain rate t (flow.hpp)
   std::string protocol = "steady";
-  double rate = 1e-4;   // steady: strain rate (1/t0), > 0
-  double strain = 10.0; // steady: total strain, > 0
-  double discard = 2.0; // steady: transient strain excluded from averages, [0, strain)
+  double rate = 1e-4;   // steady: strain rate (1/t0); pure: eps_dot; > 0
+  double strain = 10.0; // steady: total strain; pure: Hencky strain (bounded by the box); > 0
+  double discard = 2.0; // steady, pure: transient strain excluded from averages, [0, strain)
   double amplitude = 0.01;  // oscillatory: strain amplitude gamma_0, (0, 10]
   double period = 1000.0;   // oscillatory: 2 pi / omega (t0), a multiple of integrator.dt
   std::int64_t cycles = 10;          // oscillatory: run length in periods, >= 1
   std::int64_t discard_cycles = 2;   // oscillatory: periods excluded from averages, [0, cycles)
   std::int64_t samples_per_cycle = 100; // oscillatory: samples per period, >= 8, divides its steps
   bool oscillatory() const { return protocol == "oscillatory"; }
+  bool pure() const { return protocol == "pure"; }
 };
 
 struct IntegratorConfig {

@@ -27,9 +27,13 @@ class GsdError : public std::runtime_error {
 struct GsdFrame {
   std::uint64_t step = 0;
   double strain = 0.0;       // strain of the run at this frame
-  double L = 0.0;            // box side (2R_s)
+  double L = 0.0;            // box side along x (2R_s), exact (log/shearjam/L)
+  // Box side along y: written to configuration/box only (single precision; pure shear's
+  // frames are for viewing and analysis, never a starting configuration); read back as L when
+  // the box is square, as that float otherwise. 0 when writing: the box is square.
+  double Ly = 0.0;
   double gamma = 0.0;        // Lees-Edwards offset, (-1/2, 1/2]
-  std::vector<double> x, y, theta; // shearjam's frame: x, y in [0, L); theta in radians
+  std::vector<double> x, y, theta; // shearjam's frame: x in [0, L), y in [0, Ly); theta radians
   std::vector<std::uint8_t> type;  // 0 small, 1 big
   std::vector<double> type_R, type_a; // per type: cap radius R and spine half-length A
 };

@@ -48,8 +48,11 @@ struct Mobility {
 // Velocities of Eq. 18-19 from the elastic forces: v = rate y x + F/A_i,
 // omega = -rate f(theta) + tau/(I_i A_i) (k_d = 1). m must be Mobility(p). Per particle, so
 // the same bits on any number of threads.
+// With pure_rate != 0: pure shear at eps_dot = pure_rate in box units instead (v = F/A_i,
+// omega = -e_i pure_rate sin 2theta + tau/(I_i A_i); rate unused).
 void overdamped_velocities(const Particles& p, const Mobility& m, const ForceField& f, double rate,
-                           double* vx, double* vy, double* w, int threads = 1);
+                           double* vx, double* vy, double* w, int threads = 1,
+                           double pure_rate = 0.0);
 
 class Heun {
 public:
@@ -61,7 +64,7 @@ public:
   // Advances from step n to n + 1. If sample is non-null, the first stage (the configuration at
   // step n, before the step) goes to the sampler, which fills it; without a sampler only the
   // stress, energy and order parameters are measured, no contact statistics. Throws BlowUp.
-  // Sampling needs a shear flow (the observables are those of simple shear).
+  // Sampling needs a flow with a deviatoric strain rate (not isotropic compression).
   void step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample,
             Sampler* sampler = nullptr) {
     begin(p, box, nl, n, sample, sampler);
@@ -91,9 +94,12 @@ public:
   }
   void set_box_strain_origin(double gamma0) { gamma0_ = gamma0; }
   double box_strain_origin() const { return gamma0_; }
-  // Box side at step 0 (needed by flows that deform the box) and after n steps.
+  // Side of the (square) box at step 0, needed by flows that deform the box, and the sides after
+  // n steps (set_box_sides: Lx, Ly of box).
   void set_box_length_origin(double L0) { L0_ = L0; }
-  double box_length_at(std::int64_t n) const { return L0_ * flow_box_scale(flow_, n, dt_); }
+  double box_length_origin() const { return L0_; }
+  double box_length_at(std::int64_t n) const { return L0_ * flow_box_scale(flow_, n, dt_).x; }
+  void set_box_sides(Box& box, std::int64_t n) const;
   double dt() const { return dt_; }
   // Threads of the step (>= 1; the results do not depend on it, parallel.hpp).
   void set_threads(int t) {
@@ -114,7 +120,9 @@ private:
   double rate_scale_; // normalises the sampled rotation rate (flow_rate_scale)
   double gamma0_ = 0.0;
   double L0_ = 0.0; // box side at step 0 (compression)
-  bool shear_;      // flow_is_shear(flow_)
+  bool shear_;      // flow_is_shear(flow_): Lees-Edwards, fixed box
+  bool samples_;    // flow_samples(flow_)
+  double pure_rate_; // eps_dot of pure shear, else 0
   int threads_ = 1;
   Mobility mob_;
   ForceField f_;

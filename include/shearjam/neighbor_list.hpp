@@ -7,11 +7,15 @@
 // where dgamma is the strain since the build: every spine point of i is then within eps_i of
 // where the affine shear would have carried it, and affine shear shrinks a distance D by at
 // most |dgamma| D. So no pair outside the list can come into contact before a rebuild.
-// A box whose side changed since the build (isotropic compression, lambda = L / L_ref) uses
-//   shrink range / lambda + 2 max_i eps_i < skin,  shrink = max(0, 1 - lambda),
-//   eps_i = |r_i - lambda r_ref,i| + a_i |dtheta_i|:
-// a pair's centre separation changed by at most shrink |D_ref| + |delta_i| + |delta_j|, a pair
-// that can touch now had |D_ref| <= range / lambda, and the spines turned by a_i |dtheta_i|.
+// A box whose sides changed since the build by lambda_x = Lx / Lx_ref, lambda_y = Ly / Ly_ref
+// (isotropic compression, pure shear; no Lees-Edwards strain) uses
+//   shrink range / lambda_min + 2 max_i eps_i < skin,
+//   eps_i = |r_i - Lambda r_ref,i| + a_i |dtheta_i|,  Lambda = diag(lambda_x, lambda_y):
+// a pair's centre separation changed by at most shrink |D_ref| + |delta_i| + |delta_j|, with
+// shrink = max(0, 1 - lambda) when lambda_x = lambda_y = lambda (a uniform expansion never
+// brings two spines closer: the spine distance is a distance to a convex set holding 0) and
+// max(|lambda_x - 1|, |lambda_y - 1|) otherwise; a pair that can touch now had
+// |D_ref| <= range / lambda_min, and the spines turned by a_i |dtheta_i|.
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -38,12 +42,14 @@ public:
   // applied to the particle when wrapping it into the box (ny rows in y, nx periods in x).
   void on_wrap(std::size_t i, double ny, double nx, const Box& box, double gamma_total);
 
-  // The same for a box of side L != the side at the build (no Lees-Edwards strain since then).
-  bool valid_scaled(const Particles& p, double L) const;
+  // The same for a box whose sides differ from those at the build (no Lees-Edwards strain since
+  // then).
+  bool valid_scaled(const Particles& p, const Box& box) const;
 
   // Ensures validity, rebuilding if needed; returns true if it rebuilt.
   bool update(const Particles& p, const Box& box, double gamma_total) {
-    if (built_ && (box.L == L_ref_ ? valid(p, gamma_total) : valid_scaled(p, box.L)))
+    if (built_ && (box.Lx == Lx_ref_ && box.Ly == Ly_ref_ ? valid(p, gamma_total)
+                                                          : valid_scaled(p, box)))
       return false;
     build(p, box, gamma_total);
     return true;
@@ -77,10 +83,10 @@ public:
     double gamma_ref = 0.0, dmax = 0.0;
     std::vector<double> xr, yr, thr;
     std::vector<std::int32_t> start, nbr;
-    double L_ref = 0.0; // box side at the build (not in checkpoints: their box is fixed)
+    double Lx_ref = 0.0, Ly_ref = 0.0; // box sides at the build
   };
   State state() const {
-    return {built_, builds_, gamma_ref_, dmax_, xr_, yr_, thr_, start_, nbr_, L_ref_};
+    return {built_, builds_, gamma_ref_, dmax_, xr_, yr_, thr_, start_, nbr_, Lx_ref_, Ly_ref_};
   }
   // Restores a saved state; the particle count must match the arrays.
   void restore(State s) {
@@ -93,7 +99,9 @@ public:
     thr_ = std::move(s.thr);
     start_ = std::move(s.start);
     nbr_ = std::move(s.nbr);
-    L_ref_ = s.L_ref;
+    Lx_ref_ = s.Lx_ref;
+    Ly_ref_ = s.Ly_ref;
+    range_ = -1.0;
     fill_first();
   }
 
@@ -105,7 +113,8 @@ private:
   bool built_ = false;
   std::uint64_t builds_ = 0;
   double gamma_ref_ = 0.0;
-  double L_ref_ = 0.0;                // box side at build
+  double Lx_ref_ = 0.0, Ly_ref_ = 0.0; // box sides at build
+  mutable double range_ = -1.0;        // list_range of the particles, cached by valid_scaled
   double dmax_ = 0.0;                 // largest R_i + R_j
   std::vector<double> xr_, yr_, thr_; // reference state at build
   std::vector<std::int32_t> start_, nbr_;

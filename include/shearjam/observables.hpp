@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "shearjam/box.hpp"
+#include "shearjam/drag_general.hpp"
 #include "shearjam/forces.hpp"
 #include "shearjam/particles.hpp"
 
@@ -33,10 +34,11 @@ struct Sample {
 
 // Fills a Sample from the first Heun stage: the elastic pair loop totals, and the angular
 // velocities omega (Eq. 19) evaluated at the same configuration, so that the total stress is
-// symmetric to round-off. rate is the host's shear rate now; rate_scale the one that
-// normalises rotation_rate (the rate itself in steady shear, amplitude omega in oscillatory).
+// symmetric to round-off. G is the host's velocity gradient now (simple shear: G.xy = the
+// shear rate); rate_scale the rate that normalises rotation_rate (the rate itself in steady
+// shear, amplitude omega in oscillatory, eps_dot in pure shear).
 void measure(const Particles& p, const Box& box, const ForceTotals& tot, const double* omega,
-             double rate, double rate_scale, double strain, Sample& out);
+             const VelocityGradient& G, double rate_scale, double strain, Sample& out);
 
 // Quantities derived from a stress tensor (paper Eq. 24-30); the tensor is symmetrised first.
 struct StressDerived {

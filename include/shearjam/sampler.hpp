@@ -23,9 +23,10 @@ public:
   std::vector<ContactRecord>* records() { return &rec_; }
 
   // The Sample of the configuration whose pair-loop totals are tot (contacts in records()) and
-  // whose angular velocities (Eq. 19, same configuration) are omega; rate in 1/t0.
+  // whose angular velocities (Eq. 19, same configuration) are omega; G is the host velocity
+  // gradient (1/t0).
   void measure(const Particles& p, const Box& box, const ForceTotals& tot, const double* omega,
-               double rate, double rate_scale, double strain, Sample& out);
+               const VelocityGradient& G, double rate_scale, double strain, Sample& out);
 
   const AngleBins& angle_bins() const { return bins_; }
   // The contact-angle histogram and the contacts of the last sampled configuration.

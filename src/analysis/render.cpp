@@ -63,14 +63,14 @@ using Context = std::unique_ptr<cairo_t, decltype(&cairo_destroy)>;
 } // namespace
 
 RenderView render_view(const Box& box, int width_px) {
-  // The rhombus spans x in [min(0, gamma L), L + max(0, gamma L)], y in [0, L].
-  const double L = box.L, g = box.gamma;
-  const double xmin = std::min(0.0, g * L), xmax = L + std::max(0.0, g * L);
-  const double margin = 0.03 * L;
+  // The cell spans x in [min(0, gamma Ly), Lx + max(0, gamma Ly)], y in [0, Ly].
+  const double Lx = box.Lx, Ly = box.Ly, gL = box.gamma * box.Ly;
+  const double xmin = std::min(0.0, gL), xmax = Lx + std::max(0.0, gL);
+  const double margin = 0.03 * std::max(Lx, Ly);
   RenderView v;
   v.width = width_px;
   v.scale = width_px / (xmax - xmin + 2 * margin);
-  v.height = static_cast<int>(std::ceil((L + 2 * margin) * v.scale));
+  v.height = static_cast<int>(std::ceil((Ly + 2 * margin) * v.scale));
   v.ox = (margin - xmin) * v.scale;
   v.oy = v.height - margin * v.scale;
   return v;
@@ -106,12 +106,12 @@ void render_configuration(const Particles& p, const Box& box,
     // world coordinates from here on
     cairo_translate(cr, v.ox, v.oy);
     cairo_scale(cr, v.scale, -v.scale);
-    const double L = box.L, g = box.gamma;
+    const double Lx = box.Lx, Ly = box.Ly, g = box.gamma, gL = box.gamma * box.Ly;
     auto rhombus = [&] {
       cairo_move_to(cr, 0, 0);
-      cairo_line_to(cr, L, 0);
-      cairo_line_to(cr, L + g * L, L);
-      cairo_line_to(cr, g * L, L);
+      cairo_line_to(cr, Lx, 0);
+      cairo_line_to(cr, Lx + gL, Ly);
+      cairo_line_to(cr, gL, Ly);
       cairo_close_path(cr);
     };
     std::vector<double> pressure;
@@ -122,13 +122,13 @@ void render_configuration(const Particles& p, const Box& box,
       std::sort(sorted.begin(), sorted.end());
       pmax = sorted.empty() ? 0 : sorted[static_cast<std::size_t>(0.99 * (sorted.size() - 1))];
     }
-    // Each particle wrapped into the rhombus (sheared coordinate in [0, L)), drawn with its
+    // Each particle wrapped into the cell (sheared coordinate in [0, Lx)), drawn with its
     // images under the nine lattice shifts and clipped to the cell.
     std::vector<double> wx(p.size()), wy(p.size());
     for (std::size_t i = 0; i < p.size(); ++i) {
-      const double y = p.y[i] - std::floor(p.y[i] / L) * L;
+      const double y = p.y[i] - std::floor(p.y[i] / Ly) * Ly;
       double sx = p.x[i] - g * y;
-      sx -= std::floor(sx / L) * L;
+      sx -= std::floor(sx / Lx) * Lx;
       wx[i] = sx + g * y;
       wy[i] = y;
     }
@@ -145,10 +145,10 @@ void render_configuration(const Particles& p, const Box& box,
         }
         for (int ny = -1; ny <= 1; ++ny)
           for (int nx = -1; nx <= 1; ++nx) {
-            const double x = wx[i] + nx * L + ny * g * L, y = wy[i] + ny * L;
+            const double x = wx[i] + nx * Lx + ny * gL, y = wy[i] + ny * Ly;
             const double reach = p.a[i] + p.R[i];
-            if (x + reach < std::min(0.0, g * L) - reach || x - reach > L + std::max(0.0, g * L) + reach ||
-                y + reach < 0 || y - reach > L)
+            if (x + reach < std::min(0.0, gL) - reach || x - reach > Lx + std::max(0.0, gL) + reach ||
+                y + reach < 0 || y - reach > Ly)
               continue;
             spherocylinder_path(cr, x, y, p.theta[i], p.a[i], p.R[i]);
             cairo_set_source_rgb(cr, col.r, col.g, col.b);
@@ -173,7 +173,7 @@ void render_configuration(const Particles& p, const Box& box,
         const double w = p.R[c.i] / (p.R[c.i] + p.R[c.j]);
         for (int ny_ = -1; ny_ <= 1; ++ny_)
           for (int nx_ = -1; nx_ <= 1; ++nx_) {
-            const double xi = wx[c.i] + nx_ * L + ny_ * g * L, yi = wy[c.i] + ny_ * L;
+            const double xi = wx[c.i] + nx_ * Lx + ny_ * gL, yi = wy[c.i] + ny_ * Ly;
             const double px = xi + c.s * ux + w * nx, py = yi + c.s * uy + w * ny;
             cairo_set_line_width(cr, 0.35 * f / fmax);
             cairo_move_to(cr, xi, yi);

@@ -42,10 +42,12 @@ std::string read_summary(const fs::path& dir, RunRecord& r) {
     r.N = sys.at("N").get<long long>();
     r.seed = sys.value("seed", 0LL);
     const auto& shear = j.at("config").at("shear");
-    if (shear.value("protocol", std::string("steady")) != "steady")
-      return fmt::format("a run with shear.protocol = {} (G', G'' are in its summary.json), not "
-                         "part of the steady-shear analysis",
-                         shear["protocol"].dump());
+    if (const auto proto = shear.value("protocol", std::string("steady")); proto != "steady")
+      return fmt::format("a run with shear.protocol = {} ({}), not part of the steady-shear "
+                         "analysis",
+                         shear["protocol"].dump(),
+                         proto == "oscillatory" ? "G', G'' are in its summary.json"
+                                                : "its observables are in its summary.json");
     r.rate = shear.at("rate").get<double>();
     if (j["config"].contains("integrator")) r.dt = j["config"]["integrator"].value("dt", 0.02);
     if (!(std::isfinite(r.rate) && r.rate > 0))

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # `shearjam jam` end to end: the summary's jamming block (the names other tools read), the
-# isostatic count of a jammed disk packing, final.gsd as the init.from of a shear run, SIGTERM
+# isostatic count of a jammed disk packing, final.gsd as the init.from of a shear run (steady,
+# and pure shear with its rectangular box), SIGTERM
 # and --resume giving the uninterrupted result bit for bit, a finished run left alone, the
 # "rate" protocol, and an occupied directory refused.
 source "$(dirname "${BASH_SOURCE[0]}")/common.sh" "$1"
@@ -34,6 +35,37 @@ PY
 printf '[system]\nN = 128\nalpha = 0.0\nphi = %s\n[shear]\nrate = 1e-3\nstrain = 0.05\ndiscard = 0.0\n[init]\nfrom = "d/final.gsd"\n' \
   "$(cat phiJ.txt)" > shear.toml
 "$SHEARJAM" run shear.toml --out s --quiet > /dev/null || fail "shear run from the jammed packing"
+
+# and a pure-shear run (extension along x to Hencky strain 0.5): the box turns rectangular,
+# Lx / Ly = e^1 in final.gsd, the least compressive stress along the extension axis; that frame
+# is refused as a starting point (not square), and a strain beyond the box is refused in one
+# line naming shear.strain
+sed 's/^rate = 1e-3$/protocol = "pure"\nrate = 1e-3/; s/^strain = 0.05$/strain = 0.5/' shear.toml > pure.toml
+grep -q 'protocol = "pure"' pure.toml || fail "pure.toml"
+"$SHEARJAM" run pure.toml --out pure --quiet > /dev/null || fail "pure-shear run from the jammed packing"
+$py - pure <<'PY' || fail "pure-shear outputs"
+import json, sys, math, gsd.hoomd
+s = json.load(open(sys.argv[1] + "/summary.json"))
+assert s["config"]["shear"]["protocol"] == "pure"
+assert abs(s["strain"]["total"] - 0.5) < 1e-12, s["strain"]
+o = s["observables"]
+assert abs(o["theta_minus_deg"]["mean"]) < 10.0, o["theta_minus_deg"]
+assert o["p"]["mean"] > 0
+with gsd.hoomd.open(sys.argv[1] + "/final.gsd", "rb") as t:
+    box = t[-1].configuration.box
+assert abs(box[0] / box[1] - math.e) < 1e-5, box
+assert box[3] == 0.0
+PY
+printf '[system]\nN = 128\nalpha = 0.0\nphi = %s\n[init]\nfrom = "pure/final.gsd"\n' "$(cat phiJ.txt)" > frompure.toml
+set +e
+"$SHEARJAM" run frompure.toml --out fp --quiet 2> err.txt; rc=$?
+"$SHEARJAM" run pure.toml --out far --set shear.strain=3 --quiet 2> err2.txt; rc2=$?
+set -e
+[ $rc -eq 2 ] && [ "$(wc -l < err.txt)" -eq 1 ] && grep -q "not square" err.txt \
+  || fail "init.from a rectangular box: exit $rc, $(cat err.txt)"
+[ $rc2 -eq 2 ] && [ "$(wc -l < err2.txt)" -eq 1 ] && grep -q "shear.strain = 3 is out of range" err2.txt \
+  || fail "pure shear beyond the box: exit $rc2, $(cat err2.txt)"
+[ ! -e far ] || fail "a refused run left a directory"
 
 # finished: --resume changes nothing
 before=$(fingerprint d)

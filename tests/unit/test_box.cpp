@@ -7,21 +7,26 @@
 
 using namespace shearjam;
 
+// Square boxes with any offset, and the rectangles of pure shear (no offset: Lx up to 8 Ly).
 TEST(Box, MinimumImageMatchesLatticeSearch) {
   Rng rng(3);
+  int checked_rect = 0;
   for (int k = 0; k < 20000; ++k) {
-    Box b{10.0, rng.uniform() - 0.5};
-    double dx = 40.0 * (rng.uniform() - 0.5), dy = 40.0 * (rng.uniform() - 0.5);
+    const bool rect = k % 2 == 1;
+    const double stretch = std::exp(2.0 * rng.uniform()); // Lx / L0 in [1, e^2]
+    Box b = rect ? Box(10.0 * stretch, 10.0 / stretch, 0.0) : Box::square(10.0, rng.uniform() - 0.5);
+    double dx = 4.0 * b.Lx * (rng.uniform() - 0.5), dy = 4.0 * b.Ly * (rng.uniform() - 0.5);
     double bx = 0, by = 0, b2 = INFINITY;
     for (int n2 = -4; n2 <= 4; ++n2)
       for (int n1 = -6; n1 <= 6; ++n1) {
-        const double x = dx + n1 * b.L + n2 * b.gamma * b.L, y = dy + n2 * b.L;
+        const double x = dx + n1 * b.Lx + n2 * b.gamma * b.Ly, y = dy + n2 * b.Ly;
         if (x * x + y * y < b2) b2 = x * x + y * y, bx = x, by = y;
       }
     double mx = dx, my = dy;
     b.minimum_image(mx, my);
-    // Exact whenever the true minimum image is shorter than L/2.
-    if (b2 < 0.25 * b.L * b.L) {
+    // Exact whenever the true minimum image is shorter than half the shorter side.
+    if (b2 < 0.25 * b.min_side() * b.min_side()) {
+      checked_rect += rect;
       EXPECT_NEAR(mx, bx, 1e-12);
       EXPECT_NEAR(my, by, 1e-12);
     }
@@ -29,6 +34,18 @@ TEST(Box, MinimumImageMatchesLatticeSearch) {
     const double q = 1e3 * (rng.uniform() - 0.5);
     EXPECT_EQ(Box::round_nearest(q), std::nearbyint(q));
   }
+  EXPECT_GT(checked_rect, 500); // the rectangles were exercised
+}
+
+// A square box's constants give the same operations as before rectangles existed (the bits of
+// every square run): Ly = Lx, gL = gamma L.
+TEST(Box, SquareImageIsTheOldOne) {
+  const Box b = Box::square(12.5, 0.3);
+  const ImageBox im = b.image();
+  EXPECT_EQ(im.Lx, im.Ly);
+  EXPECT_EQ(im.inv_Lx, 1.0 / 12.5);
+  EXPECT_EQ(im.gL, 0.3 * 12.5);
+  EXPECT_EQ(b.area(), 12.5 * 12.5);
 }
 
 TEST(Box, RoundNearestTiesToEven) {
@@ -52,21 +69,21 @@ TEST(Box, LeesEdwardsOffsetInHalfOpenInterval) {
 TEST(Box, WrapIsALatticeShift) {
   Rng rng(9);
   for (int k = 0; k < 5000; ++k) {
-    Box b{7.0, rng.uniform() - 0.5};
+    Box b = k % 2 ? Box(11.0, 3.0, 0.0) : Box::square(7.0, rng.uniform() - 0.5);
     double x = 30 * (rng.uniform() - 0.5), y = 30 * (rng.uniform() - 0.5);
     const double x0 = x, y0 = y;
     const Box::Shift s = b.wrap(x, y);
     ASSERT_GE(y, 0.0);
-    ASSERT_LT(y, b.L);
+    ASSERT_LT(y, b.Ly);
     ASSERT_GE(x, 0.0);
-    ASSERT_LT(x, b.L);
-    EXPECT_NEAR(x, x0 - s.ny * b.gamma * b.L - s.nx * b.L, 1e-12);
-    EXPECT_NEAR(y, y0 - s.ny * b.L, 1e-12);
+    ASSERT_LT(x, b.Lx);
+    EXPECT_NEAR(x, x0 - s.ny * b.gamma * b.Ly - s.nx * b.Lx, 1e-12);
+    EXPECT_NEAR(y, y0 - s.ny * b.Ly, 1e-12);
   }
-  Box b{5.0, 0.3};
+  Box b = Box::square(5.0, 0.3);
   double x = 1.0, y = -1e-17; // round-off at the edge stays in the half-open cell
   b.wrap(x, y);
-  EXPECT_LT(y, b.L);
+  EXPECT_LT(y, b.Ly);
 }
 
 // The build must not contract a*b + c into a fused multiply-add, even in code compiled for

@@ -47,8 +47,12 @@ void expect_same(const RunState& a, const RunState& b) {
   EXPECT_EQ(a.particles.dI, b.particles.dI);
   EXPECT_EQ(a.particles.type, b.particles.type);
   EXPECT_EQ(a.particles.tag, b.particles.tag);
-  EXPECT_EQ(a.L, b.L);
+  EXPECT_EQ(a.Lx, b.Lx);
+  EXPECT_EQ(a.Ly, b.Ly);
+  EXPECT_EQ(a.L0, b.L0);
   EXPECT_EQ(a.gamma, b.gamma);
+  EXPECT_EQ(a.nlist.Lx_ref, b.nlist.Lx_ref);
+  EXPECT_EQ(a.nlist.Ly_ref, b.nlist.Ly_ref);
   EXPECT_EQ(a.nlist.built, b.nlist.built);
   EXPECT_EQ(a.nlist.builds, b.nlist.builds);
   EXPECT_EQ(a.nlist.gamma_ref, b.nlist.gamma_ref);
@@ -132,22 +136,34 @@ TEST(Checkpoint, ContinuationWithRenumberingIsBitForBit) {
 }
 
 // A version-2 checkpoint (before tags) is still read, as the identity numbering.
-TEST(Checkpoint, ReadsVersion2) {
-  TmpDir d;
-  RunState st = some_state();
-  st.particles.tag.clear();
-  save_checkpoint(d.file("c.bin"), st);
-  std::string f = slurp(d.file("c.bin"));
-  // drop the (empty) tag vector, the last 8 payload bytes, and rewrite the header
-  f.resize(f.size() - 8);
-  const std::uint32_t v2 = 2;
+// Files of formats 2 (no tags) and 3 (no rectangular box) are read: a square box that never
+// changed (Ly = Lx, the list's box that one, no box origin).
+void rewrite_as(std::string& f, std::uint32_t version, std::size_t drop) {
+  f.resize(f.size() - drop);
   const std::uint64_t size = f.size() - 24;
-  std::memcpy(&f[8], &v2, 4);
+  std::memcpy(&f[8], &version, 4);
   std::memcpy(&f[16], &size, 8);
   const auto crc = static_cast<std::uint32_t>(
       crc32(crc32(0L, Z_NULL, 0), reinterpret_cast<const Bytef*>(f.data() + 24), static_cast<uInt>(size)));
   std::memcpy(&f[12], &crc, 4);
-  spit(d.file("v2.bin"), f);
+}
+
+TEST(Checkpoint, ReadsVersions2And3) {
+  TmpDir d;
+  RunState st = some_state();
+  st.L0 = 0.0; // what an old file implies
+  ASSERT_EQ(st.Lx, st.Ly);
+  ASSERT_EQ(st.nlist.Lx_ref, st.Lx);
+  save_checkpoint(d.file("c.bin"), st);
+  std::string f3 = slurp(d.file("c.bin"));
+  rewrite_as(f3, 3, 4 * sizeof(double)); // Ly, L0, Lx_ref, Ly_ref
+  spit(d.file("v3.bin"), f3);
+  expect_same(st, load_checkpoint(d.file("v3.bin")));
+  st.particles.tag.clear();
+  save_checkpoint(d.file("c.bin"), st);
+  std::string f2 = slurp(d.file("c.bin"));
+  rewrite_as(f2, 2, 4 * sizeof(double) + 8); // and the (empty) tag vector's length
+  spit(d.file("v2.bin"), f2);
   expect_same(st, load_checkpoint(d.file("v2.bin")));
 }
 

@@ -18,7 +18,7 @@ namespace {
 
 // Contacts of two particles found by the production pair loop.
 std::vector<ContactRecord> contacts_of(Particles& p, double L = 50.0) {
-  Box box{L, 0.0};
+  Box box = Box::square(L);
   NeighborList nl(0.5);
   nl.build(p, box, 0.0);
   ForceField f;

@@ -21,7 +21,7 @@ struct TwoBody {
   Box box;
   TwoBody(double alpha, double x1, double y1, double th0, double th1) {
     p = make_bidisperse(2, alpha, 1.0);
-    box.L = 30.0;
+    box.set_square(30.0);
     p.x = {10.0, 10.0 + x1};
     p.y = {10.0, 10.0 + y1};
     p.theta = {th0, th1};
@@ -79,7 +79,7 @@ struct Jammed {
   JamOutcome o;
   Jammed() {
     jc.phi_init = 0.7;
-    box.L = box_length_for(p, jc.phi_init);
+    box.set_square(box_length_for(p, jc.phi_init));
     place_random(p, box, 3, kPlacementGap);
     fp.energy_floor = 1e-18;
     st.phi = jc.phi_init;
@@ -172,16 +172,16 @@ TEST(Fire, ReportsNotConverged) {
 TEST(Compression, RescaleIsAffine) {
   Particles p = make_bidisperse(32, 2.0, 1.4);
   Box box;
-  box.L = box_length_for(p, 0.3);
+  box.set_square(box_length_for(p, 0.3));
   place_random(p, box, 1, kPlacementGap);
   const Particles q = p;
-  const double L0 = box.L;
+  const double L0 = box.Lx;
   NeighborList nl(0.3);
   rescale_to(p, box, nl, 0.6);
-  EXPECT_NEAR(phi_of(p, box.L), 0.6, 1e-15);
+  EXPECT_NEAR(phi_of(p, box.Lx), 0.6, 1e-15);
   for (std::size_t i = 0; i < p.size(); ++i) {
-    EXPECT_NEAR(p.x[i] / box.L, q.x[i] / L0, 1e-15);
-    EXPECT_NEAR(p.y[i] / box.L, q.y[i] / L0, 1e-15);
+    EXPECT_NEAR(p.x[i] / box.Lx, q.x[i] / L0, 1e-15);
+    EXPECT_NEAR(p.y[i] / box.Lx, q.y[i] / L0, 1e-15);
     EXPECT_EQ(p.theta[i], q.theta[i]);
   }
 }
@@ -194,7 +194,7 @@ TEST(Compression, RescaleIsAffine) {
 TEST(Compression, IsolatedParticlesFollowTheHost) {
   Particles p = make_bidisperse(2, 4.0, 1.0);
   Box box;
-  box.L = 400.0;
+  box.set_square(400.0);
   p.x = {100.0, 300.0};
   p.y = {120.0, 310.0};
   p.theta = {0.4, -1.1};
@@ -207,7 +207,7 @@ TEST(Compression, IsolatedParticlesFollowTheHost) {
   EXPECT_FALSE(rc.reached);
   EXPECT_EQ(rc.pressure, 0.0);
   const double L = 400.0 * std::exp(-jc.rate * dt * static_cast<double>(rc.steps));
-  EXPECT_NEAR(box.L, L, 1e-12 * L);
+  EXPECT_NEAR(box.Lx, L, 1e-12 * L);
   EXPECT_NEAR(rc.phi, 0.01, 0.01 * 2 * jc.rate * dt);
   EXPECT_GT(rc.steps, 1000);
   for (std::size_t i = 0; i < 2; ++i) {

@@ -44,9 +44,31 @@ TEST(Flow, CompressionBoxAndStrain) {
     const double t = static_cast<double>(n) * 0.02;
     EXPECT_EQ(flow_strain(f, n, 0.02), static_cast<double>(n) * 2e-4 * 0.02);
     EXPECT_EQ(flow_shear_strain(f, n, 0.02), 0.0);
-    EXPECT_NEAR(flow_box_scale(f, n, 0.02), std::exp(-2e-4 * t), 1e-15);
+    EXPECT_NEAR(flow_box_scale(f, n, 0.02).x, std::exp(-2e-4 * t), 1e-15);
+    EXPECT_EQ(flow_box_scale(f, n, 0.02).y, flow_box_scale(f, n, 0.02).x);
     EXPECT_EQ(flow_rate(f, n, 0.02), 2e-4);
   }
-  EXPECT_EQ(flow_box_scale(Flow{SteadyShear{1e-4}}, 1000, 0.02), 1.0);
+  EXPECT_FALSE(flow_samples(f));
+  EXPECT_EQ(flow_box_scale(Flow{SteadyShear{1e-4}}, 1000, 0.02).x, 1.0);
+  EXPECT_EQ(flow_box_scale(Flow{SteadyShear{1e-4}}, 1000, 0.02).y, 1.0);
   EXPECT_EQ(flow_shear_strain(Flow{SteadyShear{1e-4}}, 1000, 0.02), 1000 * 1e-4 * 0.02);
+}
+
+// Pure shear: Hencky strain rate t, Lx = exp(rate t), Ly = exp(-rate t) from the step count
+// (area kept to round-off), no Lees-Edwards strain; sampled, not a shear of the box.
+TEST(Flow, PureShearBoxAndStrain) {
+  const Flow f = PureShear{3e-4};
+  EXPECT_FALSE(flow_is_shear(f));
+  EXPECT_TRUE(flow_samples(f));
+  for (std::int64_t n : {0LL, 1LL, 5000LL, 123456LL}) {
+    const double t = static_cast<double>(n) * 0.02;
+    EXPECT_EQ(flow_strain(f, n, 0.02), static_cast<double>(n) * 3e-4 * 0.02);
+    EXPECT_EQ(flow_shear_strain(f, n, 0.02), 0.0);
+    const BoxScale s = flow_box_scale(f, n, 0.02);
+    EXPECT_NEAR(s.x, std::exp(3e-4 * t), 1e-15 * s.x);
+    EXPECT_NEAR(s.y, std::exp(-3e-4 * t), 1e-15);
+    EXPECT_NEAR(s.x * s.y, 1.0, 4e-16);
+    EXPECT_EQ(flow_rate(f, n, 0.02), 3e-4);
+  }
+  EXPECT_EQ(flow_rate_scale(f), 3e-4);
 }

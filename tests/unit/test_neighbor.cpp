@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "reference.hpp"
+#include "step_vs_reference.hpp"
 #include "shearjam/compression.hpp"
 #include "sheared_state.hpp"
 
@@ -107,7 +108,7 @@ TEST(ForcePaths, CrossedSpinesAreReportedByBoth) {
     p.x = {10.0, 10.0};
     p.y = {10.0, 10.0};
     p.theta = {0.3, 1.7}; // same centre: rods cross, disks coincide
-    const Box box{20.0, 0.0};
+    const Box box = Box::square(20.0);
     NeighborList nl(0.3);
     nl.build(p, box, 0.0);
     for (int variant : {0, 1, 2}) { // sampled, forces-only, forces-only on 2 threads
@@ -140,38 +141,22 @@ TEST_P(CompressionVsAllPairs, ManySteps) {
   const double rate = 5e-2;
   const std::int64_t steps = 250;
   Heun heun(s.config.integrator.dt, Flow{IsotropicCompression{rate}}, s.particles);
-  heun.set_box_length_origin(s.box.L);
+  heun.set_box_length_origin(s.box.Lx);
   s.box.gamma = 0.0;
   s.nlist.invalidate();
   const auto builds0 = s.nlist.builds();
-  std::vector<ContactRecord> rec;
   int checks = 0;
   for (std::int64_t k = 0; k <= steps; ++k) {
     heun.begin(s.particles, s.box, s.nlist, k);
     if (k % 5 == 0) {
-      ForceField f;
-      f.resize(s.particles.size());
-      ForceTotals tot;
-      compute_forces(s.particles, s.box, s.nlist, f, tot, true, &rec);
-      const ref::AllPairs r = ref::all_pairs(s.particles, s.box);
-      ASSERT_EQ(rec.size(), r.contacts.size()) << "step " << k;
-      for (const auto& c : rec) ASSERT_NE(r.contacts.find({c.i, c.j}), r.contacts.end());
-      double scale = 0.0;
-      for (std::size_t i = 0; i < f.fx.size(); ++i)
-        scale = std::max({scale, std::abs(r.fx[i]), std::abs(r.fy[i]), std::abs(r.tau[i])});
-      ASSERT_GT(scale, 0.0);
-      const ForceField& hf = heun.forces(); // the forces the step itself uses
-      for (std::size_t i = 0; i < f.fx.size(); ++i) {
-        EXPECT_NEAR(hf.fx[i], r.fx[i], 1e-10 * scale);
-        EXPECT_NEAR(hf.fy[i], r.fy[i], 1e-10 * scale);
-        EXPECT_NEAR(hf.tau[i], r.tau[i], 1e-10 * scale);
-      }
+      testing_support::expect_step_matches_reference(s.particles, s.box, s.nlist, heun, k);
+      if (::testing::Test::HasFatalFailure()) return;
       ++checks;
     }
     heun.finish(s.particles, s.box, s.nlist, k);
   }
   EXPECT_EQ(checks, 51);
-  EXPECT_NEAR(phi_of(s.particles, s.box.L), 0.45 * std::exp(2 * rate * 0.02 * (steps + 1)), 1e-12);
+  EXPECT_NEAR(phi_of(s.particles, s.box.Lx), 0.45 * std::exp(2 * rate * 0.02 * (steps + 1)), 1e-12);
   const auto builds = s.nlist.builds() - builds0;
   EXPECT_GT(builds, 1u);
   EXPECT_LT(builds, static_cast<std::uint64_t>(steps)); // reused between rebuilds
@@ -186,7 +171,7 @@ TEST(CompressionFlow, RefusesSamplingAndAMissingBoxOrigin) {
   Heun heun(0.02, Flow{IsotropicCompression{1e-3}}, s.particles);
   Sample smp;
   EXPECT_THROW(heun.begin(s.particles, s.box, s.nlist, 0), std::logic_error);
-  heun.set_box_length_origin(s.box.L);
+  heun.set_box_length_origin(s.box.Lx);
   EXPECT_THROW(heun.begin(s.particles, s.box, s.nlist, 0, &smp), std::logic_error);
   EXPECT_NO_THROW(heun.step(s.particles, s.box, s.nlist, 0, nullptr));
 }

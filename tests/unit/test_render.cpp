@@ -13,7 +13,7 @@ using namespace shearjam;
 TEST(Render, PngPixelsAtParticleCentres) {
   testing_support::TmpDir d;
   Particles p = make_bidisperse(4, 2.0, 1.4);
-  const Box box{12.0, 0.25};
+  const Box box = Box::square(12.0, 0.25);
   p.x = {3.0, 8.0, 3.5, 9.0};
   p.y = {3.0, 3.0, 8.5, 9.0};
   p.theta = {0.0, 1.0, 2.0, -0.5};

@@ -56,7 +56,7 @@ TEST_P(StressVsEnergy, AffineDerivative) {
       }
     }
   ASSERT_GT(across, 3) << "configuration must test pairs across the Lees-Edwards boundary";
-  const double L2 = s.box.L * s.box.L;
+  const double L2 = s.box.Lx * s.box.Lx;
   const double h = 1e-6;
   double pmax = 0.0;
   for (double v : smp.p_el) pmax = std::max(pmax, std::abs(v));

@@ -61,11 +61,60 @@ TEST_P(Isolated, JefferyOrbitAndRotationRate) {
   EXPECT_NEAR(-(closed_form(th0, e, period_strain) - th0) / period_strain, std::sqrt(1 - e * e) / 2, 1e-12);
   // The particle is advected with the host flow: y fixed, x moving at rate * y (mod L).
   EXPECT_NEAR(s.particles.y[0], y0, 1e-13);
-  const double expect_x = std::fmod(x0 + s.strain() * y0, s.box.L);
-  EXPECT_NEAR(std::remainder(s.particles.x[0] - expect_x, s.box.L), 0.0, 1e-9);
+  const double expect_x = std::fmod(x0 + s.strain() * y0, s.box.Lx);
+  EXPECT_NEAR(std::remainder(s.particles.x[0] - expect_x, s.box.Lx), 0.0, 1e-9);
 }
 
 INSTANTIATE_TEST_SUITE_P(Alphas, Isolated, ::testing::Values(0.001, 0.5, 1.0, 4.0));
+
+// Pure shear (G = diag(eps_dot, -eps_dot)): an isolated rod turns onto the extension axis as
+//   dtheta/dt = -e eps_dot sin 2theta  =>  tan theta(t) = tan theta_0 exp(-2 e eps_dot t)
+// (drag_general.hpp), never past it; its centre is carried affinely, x = x0 exp(eps_dot t),
+// y = y0 exp(-eps_dot t), exactly in box units. A disk does not turn at all.
+TEST_P(Isolated, PureShearTurnsOntoTheExtensionAxis) {
+  const double alpha = GetParam(), rate = 1e-2;
+  Config c = single(alpha);
+  c.system.phi = 0.001; // a box large enough for Hencky strain 1.5
+  c.shear.protocol = "pure";
+  c.shear.strain = 1.5;
+  c.shear.discard = 0.0;
+  System s(c);
+  const double e = sc_inertia_diff(0.5, alpha) / sc_inertia_sum(0.5, alpha);
+  const double th0 = s.particles.theta[0], x0 = s.particles.x[0], y0 = s.particles.y[0];
+  const long steps = std::lround(1.5 / (rate * 0.02));
+  double maxerr = 0.0;
+  for (long k = 0; k < steps; ++k) {
+    s.advance(nullptr);
+    const double h = s.strain(), q = std::exp(-e * h);
+    // the closed form on the branch of theta0 (theta never crosses a multiple of pi/2)
+    const double expect = std::round(th0 / M_PI) * M_PI +
+                          std::atan(std::tan(th0 - std::round(th0 / M_PI) * M_PI) * q * q);
+    maxerr = std::max(maxerr, std::abs(s.particles.theta[0] - expect));
+  }
+  // Heun's global error at eps_dot dt = 2e-4 per step is ~(2e-4)^2 per unit strain.
+  EXPECT_LT(maxerr, 1e-7);
+  const double h = s.strain();
+  EXPECT_NEAR(h, 1.5, 1e-12);
+  EXPECT_NEAR(s.particles.x[0], x0 * std::exp(h), 1e-9);
+  EXPECT_NEAR(s.particles.y[0], y0 * std::exp(-h), 1e-9);
+  EXPECT_NEAR(s.box.Lx * s.box.Ly, std::pow(s.heun.box_length_origin(), 2), 1e-9);
+  // and it has turned: |theta| mod pi shrank by exp(-2 e h) in tangent
+  if (alpha >= 0.5) EXPECT_LT(std::abs(std::remainder(s.particles.theta[0], M_PI)),
+                              std::abs(std::remainder(th0, M_PI)));
+}
+
+TEST(Isolated, DiskDoesNotTurnUnderPureShear) {
+  Config c = single(0.0);
+  c.shear.protocol = "pure";
+  c.shear.strain = 0.5;
+  c.shear.discard = 0.0;
+  System s(c);
+  const double th0 = s.particles.theta[0];
+  Sample smp;
+  for (int k = 0; k < 1000; ++k) s.advance(k == 500 ? &smp : nullptr);
+  EXPECT_EQ(s.particles.theta[0], th0);
+  EXPECT_EQ(smp.rotation_rate, 0.0);
+}
 
 TEST(Isolated, DiskRotatesAtExactlyHalfTheRate) {
   System s(single(0.0));
@@ -85,10 +134,10 @@ TEST(LeesEdwards, RelativeMotionAcrossTheBoundaryIsAffine) {
   c.system.phi = 0.001;
   System s(c);
   auto& p = s.particles;
-  p.x[0] = 0.3 * s.box.L;
+  p.x[0] = 0.3 * s.box.Lx;
   p.y[0] = 1.2;
-  p.x[1] = 0.35 * s.box.L;
-  p.y[1] = s.box.L - 1.3; // 2.5 apart across the boundary: never in contact
+  p.x[1] = 0.35 * s.box.Lx;
+  p.y[1] = s.box.Lx - 1.3; // 2.5 apart across the boundary: never in contact
   s.nlist.invalidate();
   double dx0 = p.x[0] - p.x[1], dy0 = p.y[0] - p.y[1];
   s.box.minimum_image(dx0, dy0);
@@ -98,7 +147,7 @@ TEST(LeesEdwards, RelativeMotionAcrossTheBoundaryIsAffine) {
   double dx = p.x[0] - p.x[1], dy = p.y[0] - p.y[1];
   s.box.minimum_image(dx, dy);
   double ex = dx0 + s.strain() * dy0, ey = dy0;
-  ex -= std::round(ex / s.box.L) * s.box.L;
+  ex -= std::round(ex / s.box.Lx) * s.box.Lx;
   EXPECT_NEAR(dy, ey, 1e-12);
   EXPECT_NEAR(dx, ex, 1e-9);
 }
