@@ -148,9 +148,12 @@ void NeighborList::build(const Particles& p, const Box& box, double gamma_total)
   // Cells in sheared coordinates (sx = x - gamma y): a pair within rc has |dsy| <= rc and
   // |dsx| <= rc sqrt(1 + gamma^2), so 3x3 cells of at least that size cover it.
   const double Lx = box.Lx, Ly = box.Ly;
-  const int ncy = static_cast<int>(std::floor(Ly / rc));
-  const int ncx = static_cast<int>(std::floor(Lx / (rc * std::sqrt(1.0 + box.gamma * box.gamma))));
-  if (ncx < 3 || ncy < 3) {
+  // Fewer than 3 cells along a side (small boxes, and pure shear's thin box along y): one cell
+  // spans that side and the stencil there is that cell alone. The pairs of each particle are
+  // sorted, so the list is the same whatever the cells.
+  int ncy = static_cast<int>(std::floor(Ly / rc));
+  int ncx = static_cast<int>(std::floor(Lx / (rc * std::sqrt(1.0 + box.gamma * box.gamma))));
+  if (ncx < 3 && ncy < 3) {
     for (std::size_t i = 0; i < n; ++i) {
       for (std::size_t j = i + 1; j < n; ++j)
         if (consider(i, j)) nbr_.push_back(static_cast<std::int32_t>(j));
@@ -159,6 +162,9 @@ void NeighborList::build(const Particles& p, const Box& box, double gamma_total)
     fill_first();
     return;
   }
+  const int reach_y = ncy < 3 ? 0 : 1, reach_x = ncx < 3 ? 0 : 1;
+  if (ncy < 3) ncy = 1;
+  if (ncx < 3) ncx = 1;
   const std::size_t ncell = static_cast<std::size_t>(ncx) * static_cast<std::size_t>(ncy);
   cell_head_.assign(ncell, -1);
   cell_next_.assign(n, -1);
@@ -177,9 +183,9 @@ void NeighborList::build(const Particles& p, const Box& box, double gamma_total)
   for (std::size_t i = 0; i < n; ++i) {
     const int cx = cell_of_[i] % ncx, cy = cell_of_[i] / ncx;
     const std::size_t first = nbr_.size();
-    for (int oy = -1; oy <= 1; ++oy) {
+    for (int oy = -reach_y; oy <= reach_y; ++oy) {
       const int yy = (cy + oy + ncy) % ncy;
-      for (int ox = -1; ox <= 1; ++ox) {
+      for (int ox = -reach_x; ox <= reach_x; ++ox) {
         const int xx = (cx + ox + ncx) % ncx;
         for (std::int32_t j = cell_head_[yy * ncx + xx]; j >= 0; j = cell_next_[j])
           if (static_cast<std::size_t>(j) > i && consider(i, static_cast<std::size_t>(j)))

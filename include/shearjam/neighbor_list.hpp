@@ -34,8 +34,8 @@ public:
   // at total strain gamma_total. O(N), no allocation.
   bool valid(const Particles& p, double gamma_total) const;
 
-  // Rebuilds the list for the current state (O(N) with cells, O(N^2) only for boxes too small
-  // for 3 cells per side). The box must be at its current Lees-Edwards offset.
+  // Rebuilds the list for the current state (O(N) with cells; a side too short for 3 cells is
+  // one row of cells; O(N^2) only for boxes too small for 3 cells along either side). The box must be at its current Lees-Edwards offset.
   void build(const Particles& p, const Box& box, double gamma_total);
 
   // Shift the stored reference position of particle i by the same lattice vector the caller

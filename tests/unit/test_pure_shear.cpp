@@ -66,14 +66,15 @@ TEST_P(PureShearVsAllPairs, ManySteps) {
 INSTANTIATE_TEST_SUITE_P(Alphas, PureShearVsAllPairs, ::testing::Values(0.0, 1.0, 4.0));
 
 // The affine deformation alone: a configuration carried with the box (positions scaled by
-// lambda_x, lambda_y, nothing else moving, so eps_i = 0) through Hencky strain 0.6 in steps of
-// 2e-3. Only the shrink term of valid_scaled can trigger the rebuilds; at every step every
+// lambda_x, lambda_y, nothing else moving, so eps_i = 0) through Hencky strain 1.2 in steps of
+// 4e-3 (for alpha = 4 the box ends 19 wide in y, under 3 list ranges: the cell list's one-row
+// mode). Only the shrink term of valid_scaled can trigger the rebuilds; at every step every
 // contact of the reference is in the list (without the term the list is never rebuilt and
 // misses contacts: checked).
 TEST(PureShear, AffineDeformationAloneTriggersRebuilds) {
   for (double alpha : {0.0, 4.0}) {
-    System s(pure_config(256, alpha, 0.45, 1e-3, 1.0));
-    const double L0 = s.box.Lx, h = 2e-3;
+    System s(pure_config(256, alpha, 0.45, 1e-3, 1.3));
+    const double L0 = s.box.Lx, h = 4e-3;
     s.nlist.build(s.particles, s.box, 0.0);
     const auto builds0 = s.nlist.builds();
     std::size_t most = 0;
@@ -91,7 +92,8 @@ TEST(PureShear, AffineDeformationAloneTriggersRebuilds) {
       std::set<std::pair<int, int>> listed;
       for (std::size_t i = 0; i < s.particles.size(); ++i)
         for (auto q = s.nlist.start()[i]; q < s.nlist.start()[i + 1]; ++q)
-          listed.insert({static_cast<int>(i), s.nlist.nbr()[q]});
+          ASSERT_TRUE(listed.insert({static_cast<int>(i), s.nlist.nbr()[q]}).second)
+              << "pair listed twice, step " << k;
       const ref::AllPairs r = ref::all_pairs(s.particles, s.box);
       for (const auto& [ij, type] : r.contacts)
         ASSERT_TRUE(listed.count(ij)) << "alpha " << alpha << " step " << k << " pair " << ij.first
@@ -100,6 +102,7 @@ TEST(PureShear, AffineDeformationAloneTriggersRebuilds) {
     }
     EXPECT_GT(most, 0u);
     EXPECT_GT(s.nlist.builds() - builds0, 2u) << "alpha " << alpha;
+    if (alpha == 4.0) EXPECT_LT(s.box.Ly, 3.0 * s.nlist.list_range(s.particles));
   }
 }
 
