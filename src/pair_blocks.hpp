@@ -80,7 +80,7 @@ rod_load(std::size_t m, const std::int32_t* __restrict I, const std::int32_t* __
 
 // The vectorisable part of a rod block: spine distance and force of each loaded pair.
 __attribute__((always_inline)) inline void
-rod_block(int m, ImageBox b, double* __restrict bdx, double* __restrict bdy,
+rod_block(int m, ImageBox im, double* __restrict bdx, double* __restrict bdy,
           const double* __restrict buxi, const double* __restrict buyi,
           const double* __restrict buxj, const double* __restrict buyj,
           const double* __restrict bai, const double* __restrict baj, const double* __restrict bd,
@@ -88,7 +88,7 @@ rod_block(int m, ImageBox b, double* __restrict bdx, double* __restrict bdy,
           double* __restrict btj, double* __restrict bflag) {
   for (int q = 0; q < m; ++q) {
     double dx = bdx[q], dy = bdy[q];
-    Box::minimum_image(dx, dy, b);
+    Box::minimum_image(dx, dy, im);
     bdx[q] = dx;
     bdy[q] = dy;
     // spine_distance() written out with selects only (no branch, so the loop vectorises);
