@@ -56,6 +56,7 @@ add_library(shearjam_core
   src/integrator.cpp
   src/sampler.cpp
   src/fire.cpp
+  src/line_contacts.cpp
   src/compression.cpp
   src/jam.cpp
   src/init.cpp

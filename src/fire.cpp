@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "shearjam/integrator.hpp"
+#include "shearjam/line_contacts.hpp"
 
 namespace shearjam {
 
@@ -64,11 +65,28 @@ FireResult fire_minimize(Particles& p, const Box& box, NeighborList& nl, double 
   double dt = par.dt_start, a = par.alpha_start;
   double last_h = 0.0; // the last move's step, undone by half on an uphill move
   int n_pos = 0;
+  std::vector<ContactRecord> rec;
+  // the residual with line contacts, from a sampled evaluation of the current configuration
+  auto line_residual = [&](std::int64_t it) {
+    ForceTotals tot;
+    compute_forces(p, box, nl, f, tot, true, &rec);
+    (void)it;
+    return line_contact_residual(p, f, rec).max_force;
+  };
   for (std::int64_t it = 0;; ++it) {
     const bool check_energy = par.energy_floor > 0.0 && (it & 63) == 0;
     evaluate(p, box, nl, g, f, r.totals, check_energy, it);
     r.iterations = it;
     r.max_force = max_generalized_force(p, f);
+    if (par.line_contacts && r.max_force >= par.force_tol &&
+        ((it & 1023) == 0 || it >= par.max_iterations)) {
+      const double lr = line_residual(it);
+      if (lr < par.force_tol) {
+        r.max_force = lr;
+        r.converged = true;
+        break;
+      }
+    }
     if (r.max_force < par.force_tol ||
         (check_energy && r.totals.energy < par.energy_floor * static_cast<double>(n))) {
       r.converged = true;

@@ -252,6 +252,9 @@ JamResult jam(const Config& c, const JamOptions& opt) {
   // two decades below the window: decided unjammed (a packing that ends in a jammed minimum in
   // the window would have to climb 100x in energy after passing this low)
   fp.energy_floor = 1e-2 * c.jam.energy_low;
+  // rods: a parallel side-side contact is a line (line_contacts.hpp), the equilibrium of the
+  // model's energy at its cusp; disks have none
+  fp.line_contacts = c.system.alpha > 0.0;
   fp.stop = opt.stop;
 
   JamOutcome outcome = JamOutcome::Jammed;

@@ -34,6 +34,10 @@ struct FireParams {
   // energy_floor (k_e; 0: never): for the jamming protocol a packing this far below its window
   // is decided unjammed, and the last decades of an unjammed relaxation are the slowest.
   double energy_floor = 0.0;
+  // Also converged when the residual with the parallel side-side contacts as line contacts
+  // (line_contacts.hpp) is below force_tol, checked every 1024 iterations and at the end (the
+  // equilibrium of the model's energy at its cusps; rods only). max_force then reports it.
+  bool line_contacts = false;
   std::int64_t max_iterations = 2'000'000;
   // Time steps (t0 with unit mass). A harmonic contact has stiffness ~ 1/d_ij^2 <= 1, so
   // plain dynamics would need dt < ~0.7; FIRE's restart on uphill motion keeps larger steps
