@@ -245,6 +245,14 @@ SweepPlan parse_sweep_plan(const std::string& text, const std::string& source) {
     if (!names.insert(pt.name).second)
       throw ConfigError(fmt::format("sweep: two points share the directory {} (values that differ only "
                                     "beyond the name's precision)", pt.name));
+  if (plan.init_previous)
+    for (const auto& pt : plan.points)
+      if (pt.config.shear.pure())
+        throw ConfigError(fmt::format(
+            "sweep point {}: [init] from = \"previous\" with shear.protocol = \"pure\": a "
+            "pure-shear run ends in a rectangular box, which cannot start another (allowed: no "
+            "init.from, or a square configuration)",
+            pt.name));
   if (plan.init_previous) {
     // Within each group equal in every axis but the rate (and the keys that follow the rate),
     // each point starts from the final configuration of the next higher rate.

@@ -115,3 +115,21 @@ TEST(SweepPlan, BadFollowersAreRefusedNamingTheKey) {
   EXPECT_NE(refused("[sweep.follow.\"shear.rate\"]\n\"shear.strainn\" = [4.0, 2.0]\n").find("unknown key shear.strainn"), std::string::npos);
   EXPECT_NE(refused("[sweep.follow.\"shear.rate\"]\n\"shear.discard\" = [4.0, 20.0]\n").find("shear.discard"), std::string::npos);
 }
+
+// A pure-shear run ends in a rectangular box, so it cannot start the next rate of a chain.
+TEST(SweepPlan, PureShearChainsAreRefused) {
+  try {
+    parse_sweep_plan(R"([shear]
+protocol = "pure"
+strain = 0.5
+discard = 0.1
+[init]
+from = "previous"
+[sweep]
+"shear.rate" = [1e-3, 1e-4]
+)", "plan");
+    FAIL() << "accepted a pure-shear chain";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("shear.protocol = \"pure\""), std::string::npos) << e.what();
+  }
+}
