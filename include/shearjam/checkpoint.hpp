@@ -34,7 +34,7 @@ struct RunState {
   double box_strain_origin = 0.0; // Lees-Edwards strain of the starting configuration
   Particles particles;
   double Lx = 0.0, Ly = 0.0, gamma = 0.0; // box
-  double L0 = 0.0; // side of the square box at step 0 (flows that deform the box), else 0
+  double L0 = 0.0; // side of the square box at step 0, the origin of flows that deform the box
   NeighborList::State nlist;
   std::vector<Sample> samples;   // every sample so far, in order
   GsdFileState trajectory;       // trajectory.gsd as of this step (frames = 0: none)
