@@ -93,6 +93,22 @@ FitResult fit_phi_j_power(const std::vector<double>& phi, const std::vector<doub
       starts);
 }
 
+FitResult fit_phi_j_linear(const std::vector<double>& phi, const std::vector<double>& y0,
+                           const std::vector<double>& err) {
+  if (phi.empty()) return {};
+  const auto w = inv_var(err);
+  std::vector<std::vector<double>> starts;
+  for (double pj : phi_j_candidates(phi)) {
+    std::vector<std::vector<double>> A;
+    for (double f : phi) A.push_back({f - pj});
+    const auto b = linear_fit(A, y0, w);
+    if (b.size() == 1) starts.push_back({pj, b[0]});
+  }
+  return weighted_fit(
+      phi.size(), y0, err,
+      [&](const std::vector<double>& q, std::size_t i) { return q[1] * (phi[i] - q[0]); }, starts);
+}
+
 FitResult fit_phi_j_quadratic(const std::vector<double>& phi, const std::vector<double>& y0,
                               const std::vector<double>& err) {
   if (phi.empty()) return {};

@@ -34,8 +34,9 @@ std::string list_phi(const nlohmann::json& a) {
 
 void phi_j_section(std::ostringstream& o, const nlohmann::json& fits) {
   o << "## φ_J from the yield stresses\n\n"
-       "Herschel–Bulkley yield stresses y₀(φ) fitted by `power` y₀ = c(φ − φ_J)^ȳ or `quadratic` "
-       "y₀ = c₁(φ − φ_J) + c₂(φ − φ_J)². Only yield stresses significantly above zero enter.\n\n"
+       "Herschel–Bulkley yield stresses y₀(φ) fitted by `power` y₀ = c(φ − φ_J)^ȳ, `quadratic` "
+       "y₀ = c₁(φ − φ_J) + c₂(φ − φ_J)² or `linear` y₀ = c(φ − φ_J) (ȳ = 1; from 3 packings on). "
+       "Only yield stresses significantly above zero enter.\n\n"
        "| α | N | from | method | φ_J | exponent ȳ | χ²/dof | φ used "
        "|\n|---|---|---|---|---|---|---|---|\n";
   for (const auto& e : fits["phi_J"]) {

@@ -174,6 +174,9 @@ void herschel_bulkley_and_phi_j(const Group& g, const char* quantity, const Anal
   out["phi_J"].push_back(
       entry("quadratic", qd,
             qd.ok ? nlohmann::json{{"c1", qd.p[1]}, {"c2", qd.p[2]}} : nlohmann::json::object()));
+  const FitResult ln = fit_phi_j_linear(phis, y0s, y0e);
+  out["phi_J"].push_back(
+      entry("linear", ln, ln.ok ? nlohmann::json{{"c", ln.p[1]}} : nlohmann::json::object()));
 }
 
 nlohmann::json scaling_entry(const Group& g, double rmax, const FitResult& f, std::size_t n) {

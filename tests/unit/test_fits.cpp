@@ -127,6 +127,25 @@ TEST(HerschelBulkley, RecoversYieldStressExponentAndPhiJ) {
   const FitResult qd = fit_phi_j_quadratic(phis, p0, p0e);
   ASSERT_TRUE(qd.ok) << qd.reason;
   EXPECT_NEAR(qd.p[0], phij, 0.005); // a quadratic only approximates exponent 1.1
+  const FitResult ln = fit_phi_j_linear(phis, p0, p0e);
+  ASSERT_TRUE(ln.ok) << ln.reason;
+  EXPECT_NEAR(ln.p[0], phij, 0.005); // nor does a line
+}
+
+// The linear phi_J fit (ybar = 1) from three packings, the fewest it takes: exact data give
+// phi_J and c back, and its error scales with the yield stresses' errors.
+TEST(PhiJ, LinearFromThreePackings) {
+  const std::vector<double> phi = {0.905, 0.91, 0.92}, y0 = {0.1e-3, 0.2e-3, 0.4e-3};
+  std::vector<double> e = {0.02e-3, 0.02e-3, 0.02e-3};
+  const FitResult f = fit_phi_j_linear(phi, y0, e);
+  ASSERT_TRUE(f.ok) << f.reason;
+  EXPECT_NEAR(f.p[0], 0.9, 1e-9);
+  EXPECT_NEAR(f.p[1], 0.02, 1e-9);
+  EXPECT_LT(f.chi2_dof(), 1e-12);
+  for (double& v : e) v *= 2.0;
+  const FitResult g = fit_phi_j_linear(phi, y0, e);
+  EXPECT_NEAR(g.err[0], 2.0 * f.err[0], 1e-6 * f.err[0]);
+  EXPECT_FALSE(fit_phi_j_linear({0.905, 0.91}, {0.1e-3, 0.2e-3}, {1e-5, 1e-5}).ok); // no dof
 }
 
 TEST(Collect, DamagedSummariesAreReportedAndSkipped) {

@@ -102,7 +102,9 @@ TEST(PureShear, AffineDeformationAloneTriggersRebuilds) {
     }
     EXPECT_GT(most, 0u);
     EXPECT_GT(s.nlist.builds() - builds0, 2u) << "alpha " << alpha;
-    if (alpha == 4.0) EXPECT_LT(s.box.Ly, 3.0 * s.nlist.list_range(s.particles));
+    if (alpha == 4.0) {
+      EXPECT_LT(s.box.Ly, 3.0 * s.nlist.list_range(s.particles));
+    }
   }
 }
 

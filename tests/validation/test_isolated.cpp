@@ -99,8 +99,10 @@ TEST_P(Isolated, PureShearTurnsOntoTheExtensionAxis) {
   EXPECT_NEAR(s.particles.y[0], y0 * std::exp(-h), 1e-9);
   EXPECT_NEAR(s.box.Lx * s.box.Ly, std::pow(s.heun.box_length_origin(), 2), 1e-9);
   // and it has turned: |theta| mod pi shrank by exp(-2 e h) in tangent
-  if (alpha >= 0.5) EXPECT_LT(std::abs(std::remainder(s.particles.theta[0], M_PI)),
-                              std::abs(std::remainder(th0, M_PI)));
+  if (alpha >= 0.5) {
+    EXPECT_LT(std::abs(std::remainder(s.particles.theta[0], M_PI)),
+              std::abs(std::remainder(th0, M_PI)));
+  }
 }
 
 TEST(Isolated, DiskDoesNotTurnUnderPureShear) {

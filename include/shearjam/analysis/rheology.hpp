@@ -37,6 +37,10 @@ FitResult fit_herschel_bulkley(const std::vector<double>& rate, const std::vecto
 // y0 = c (phi - phi_J)^ybar: parameters {phi_J, c, ybar}.
 FitResult fit_phi_j_power(const std::vector<double>& phi, const std::vector<double>& y0,
                           const std::vector<double>& err);
+// y0 = c (phi - phi_J), the power law at ybar = 1 (the paper: ybar = 0.98 +- 0.11), for data
+// too sparse for three parameters (from 3 packings): parameters {phi_J, c}.
+FitResult fit_phi_j_linear(const std::vector<double>& phi, const std::vector<double>& y0,
+                           const std::vector<double>& err);
 // y0 = c1 (phi - phi_J) + c2 (phi - phi_J)^2: parameters {phi_J, c1, c2}.
 FitResult fit_phi_j_quadratic(const std::vector<double>& phi, const std::vector<double>& y0,
                               const std::vector<double>& err);
