@@ -2,7 +2,8 @@
 // (positions, angles, list rebuilds) and identical samples. N = 9000, above kParallelMin = 8192,
 // so that every threaded loop really splits (36 chunks of 256 particles, an odd last one), with
 // list rebuilds, renumberings along rows (N >= kReorderMin), sampled steps, particles wrapping
-// through the Lees-Edwards boundary and a reset of the offset during the run.
+// through the Lees-Edwards boundary and a reset of the offset during the run; and a pure-shear
+// run, its box deforming at every step.
 #include <gtest/gtest.h>
 
 #include <cstring>
@@ -26,9 +27,21 @@ struct Outcome {
   std::vector<Sample> samples;
 };
 
-Outcome run_on(int threads, double alpha, double phi) {
-  // start at strain 0.4995 so that the offset resets within the run
-  System s = testing_support::sheared(9000, alpha, phi, 1e-3, 0, 0.4995);
+// steady shear from strain 0.4995 (the offset resets within the run), or pure shear from the
+// random start (the box deforming at every step: the scaled predictor/corrector and list check)
+Outcome run_on(int threads, double alpha, double phi, bool pure = false) {
+  System s = pure ? System([&] {
+    Config c;
+    c.system.N = 9000;
+    c.system.alpha = alpha;
+    c.system.phi = phi;
+    c.shear.protocol = "pure";
+    c.shear.rate = 2e-3;
+    c.shear.strain = 1.0;
+    c.shear.discard = 0.0;
+    return c;
+  }())
+                  : testing_support::sheared(9000, alpha, phi, 1e-3, 0, 0.4995);
   s.set_threads(threads);
   Outcome o;
   for (int k = 0; k < 400; ++k) {
@@ -55,14 +68,12 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
 
 class ThreadsChangeNoBit : public ::testing::TestWithParam<double> {};
 
-TEST_P(ThreadsChangeNoBit, WholeRun) {
-  const double alpha = GetParam();
-  const double phi = alpha == 0.0 ? 0.84 : 0.90;
-  const Outcome one = run_on(1, alpha, phi);
+void expect_same_for_every_count(double alpha, double phi, bool pure) {
+  const Outcome one = run_on(1, alpha, phi, pure);
   EXPECT_GT(one.builds, 2u); // rebuilds happened inside the run
   EXPECT_FALSE(one.tag.empty()); // and renumberings (reorder.hpp)
   for (int threads : {2, 3}) {
-    const Outcome t = run_on(threads, alpha, phi);
+    const Outcome t = run_on(threads, alpha, phi, pure);
     EXPECT_TRUE(same_bits(t.x, one.x)) << threads << " threads";
     EXPECT_TRUE(same_bits(t.y, one.y)) << threads << " threads";
     EXPECT_TRUE(same_bits(t.theta, one.theta)) << threads << " threads";
@@ -77,6 +88,13 @@ TEST_P(ThreadsChangeNoBit, WholeRun) {
     }
   }
 }
+
+TEST_P(ThreadsChangeNoBit, WholeRun) {
+  const double alpha = GetParam();
+  expect_same_for_every_count(alpha, alpha == 0.0 ? 0.84 : 0.90, false);
+}
+
+TEST(ThreadsChangeNoBitPureShear, WholeRun) { expect_same_for_every_count(1.0, 0.85, true); }
 
 INSTANTIATE_TEST_SUITE_P(Alphas, ThreadsChangeNoBit, ::testing::Values(0.0, 0.01, 4.0));
 
