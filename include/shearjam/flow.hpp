@@ -49,7 +49,9 @@ inline bool flow_is_shear(const Flow& f) {
 }
 // True for the flows whose configurations are sampled (the stress observables need a flow with
 // a deviatoric strain rate: every flow but isotropic compression).
-inline bool flow_samples(const Flow& f) { return !std::holds_alternative<IsotropicCompression>(f); }
+inline bool flow_samples(const Flow& f) {
+  return !std::holds_alternative<IsotropicCompression>(f);
+}
 
 namespace detail {
 // Phase 2 pi t/T with t = n dt reduced to [0, 2 pi) before the sine, so that its error does not

@@ -25,8 +25,8 @@
 namespace shearjam {
 
 struct LineResidual {
-  double max_force = 0.0;  // largest generalised force with the line contacts (k_e / 2R_s)
-  int line_contacts = 0;   // parallel side-side contacts treated as lines
+  double max_force = 0.0; // largest generalised force with the line contacts (k_e / 2R_s)
+  int line_contacts = 0;  // parallel side-side contacts treated as lines
 };
 
 // p: the configuration; f: its forces and torques (compute_forces), rec: its contacts (the

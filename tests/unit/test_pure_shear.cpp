@@ -8,10 +8,10 @@
 #include <set>
 
 #include "reference.hpp"
-#include "step_vs_reference.hpp"
 #include "shearjam/checkpoint.hpp"
 #include "shearjam/observable_table.hpp"
 #include "shearjam/simulation.hpp"
+#include "step_vs_reference.hpp"
 
 using namespace shearjam;
 
