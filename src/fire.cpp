@@ -67,10 +67,9 @@ FireResult fire_minimize(Particles& p, const Box& box, NeighborList& nl, double 
   int n_pos = 0;
   std::vector<ContactRecord> rec;
   // the residual with line contacts, from a sampled evaluation of the current configuration
-  auto line_residual = [&](std::int64_t it) {
+  auto line_residual = [&] {
     ForceTotals tot;
     compute_forces(p, box, nl, f, tot, true, &rec);
-    (void)it;
     return line_contact_residual(p, f, rec).max_force;
   };
   for (std::int64_t it = 0;; ++it) {
@@ -80,7 +79,7 @@ FireResult fire_minimize(Particles& p, const Box& box, NeighborList& nl, double 
     r.max_force = max_generalized_force(p, f);
     if (par.line_contacts && r.max_force >= par.force_tol &&
         ((it & 1023) == 0 || it >= par.max_iterations)) {
-      const double lr = line_residual(it);
+      const double lr = line_residual();
       if (lr < par.force_tol) {
         r.max_force = lr;
         r.converged = true;

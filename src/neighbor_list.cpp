@@ -22,37 +22,23 @@ double NeighborList::list_range(const Particles& p) const {
 namespace {
 
 // How many particles of [b, e) moved by eps_i >= thresh since the build: a plain sum, which
-// vectorises (a max reduction does not without -ffinite-math-only).
-SHEARJAM_MULTIVERSION std::int64_t count_moved(std::size_t b, std::size_t e, double dg,
-                                               double thresh, const Particles& p,
+// vectorises (a max reduction does not without -ffinite-math-only). Sheared box (strain dg
+// since the build, lx = ly = 1): eps_i = |r_i - r_ref,i - dg y_ref,i x| + a_i (|dtheta_i| + |dg|);
+// box scaled by (lx, ly), dg = 0: eps_i = |r_i - Lambda r_ref,i| + a_i |dtheta_i| (the factors
+// 1 and the zero change no bit of the sheared case).
+SHEARJAM_MULTIVERSION std::int64_t count_moved(std::size_t b, std::size_t e, double lx, double ly,
+                                               double dg, double thresh, const Particles& p,
                                                const double* __restrict xr,
                                                const double* __restrict yr,
                                                const double* __restrict thr) {
   const double adg = std::abs(dg);
-  const double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict th = p.theta.data(), * __restrict a = p.a.data();
-  std::int64_t over = 0;
-  for (std::size_t i = b; i < e; ++i) {
-    const double dx = x[i] - xr[i] - dg * yr[i];
-    const double dy = y[i] - yr[i];
-    const double eps = std::sqrt(dx * dx + dy * dy) + a[i] * (std::abs(th[i] - thr[i]) + adg);
-    over += !(eps < thresh);
-  }
-  return over;
-}
-
-// The same for a box scaled by (lx, ly) since the build (no Lees-Edwards strain):
-// eps_i = |r_i - Lambda r_ref,i| + a_i |dtheta_i|.
-SHEARJAM_MULTIVERSION std::int64_t count_moved_scaled(std::size_t b, std::size_t e, double lx,
-                                                      double ly, double thresh, const Particles& p,
-                                                      const double* __restrict xr,
-                                                      const double* __restrict yr,
-                                                      const double* __restrict thr) {
   const double *__restrict x = p.x.data(), *__restrict y = p.y.data(),
                *__restrict th = p.theta.data(), *__restrict a = p.a.data();
   std::int64_t over = 0;
   for (std::size_t i = b; i < e; ++i) {
-    const double dx = x[i] - lx * xr[i], dy = y[i] - ly * yr[i];
-    const double eps = std::sqrt(dx * dx + dy * dy) + a[i] * std::abs(th[i] - thr[i]);
+    const double dx = x[i] - lx * xr[i] - dg * yr[i];
+    const double dy = y[i] - ly * yr[i];
+    const double eps = std::sqrt(dx * dx + dy * dy) + a[i] * (std::abs(th[i] - thr[i]) + adg);
     over += !(eps < thresh);
   }
   return over;
@@ -67,7 +53,7 @@ bool NeighborList::valid(const Particles& p, double gamma_total) const {
   const double thresh = 0.5 * (skin_ - std::abs(dg) * (dmax_ + skin_));
   if (!(thresh > 0.0)) return false;
   return count_chunks(p.size(), threads_, [&](std::size_t b, std::size_t e) {
-           return count_moved(b, e, dg, thresh, p, xr_.data(), yr_.data(), thr_.data());
+           return count_moved(b, e, 1.0, 1.0, dg, thresh, p, xr_.data(), yr_.data(), thr_.data());
          }) == 0;
 }
 
@@ -80,8 +66,7 @@ bool NeighborList::valid_scaled(const Particles& p, const Box& box) const {
   const double thresh = 0.5 * (skin_ - shrink * range_ / std::min(lx, ly));
   if (!(thresh > 0.0)) return false;
   return count_chunks(p.size(), threads_, [&](std::size_t b, std::size_t e) {
-           return count_moved_scaled(b, e, lx, ly, thresh, p, xr_.data(), yr_.data(),
-                                     thr_.data());
+           return count_moved(b, e, lx, ly, 0.0, thresh, p, xr_.data(), yr_.data(), thr_.data());
          }) == 0;
 }
 
