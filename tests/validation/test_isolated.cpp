@@ -105,6 +105,37 @@ TEST_P(Isolated, PureShearTurnsOntoTheExtensionAxis) {
   }
 }
 
+// Dilute disks under pure shear are the Newtonian fluid of simple shear at the same |D|: the
+// host's strain rate acting on rigid disks gives p_xx - p_yy = -2 eta0 eps_dot with
+// eta0 = sum_i pi R_i^4 / (8 Lx Ly) (the closed form test_oscillatory uses), so sigma = 2 eta0
+// eps_dot, eta = sigma / eps_dot = 2 eta0, and theta_- = 0 (least compressive along x), to
+// round-off since nothing touches.
+TEST(Isolated, DiluteDisksUnderPureShearAreNewtonian) {
+  Config c = single(0.0);
+  c.system.N = 2;
+  c.system.phi = 0.001;
+  c.shear.protocol = "pure";
+  c.shear.strain = 0.5;
+  c.shear.discard = 0.0;
+  System s(c);
+  s.particles.x = {0.25 * s.box.Lx, 0.75 * s.box.Lx};
+  s.particles.y = {0.25 * s.box.Ly, 0.75 * s.box.Ly};
+  s.nlist.invalidate();
+  Sample smp;
+  for (int k = 0; k < 1000; ++k) s.advance(k == 700 ? &smp : nullptr);
+  const double area = std::pow(s.heun.box_length_origin(), 2); // Lx Ly at every step
+  double eta0 = 0.0;
+  for (std::size_t i = 0; i < s.particles.size(); ++i) eta0 += M_PI * std::pow(s.particles.R[i], 4);
+  eta0 /= 8.0 * area;
+  double pt[4];
+  for (int k = 0; k < 4; ++k) pt[k] = smp.p_el[k] + smp.p_dis[k];
+  EXPECT_EQ(smp.p_el[0], 0.0);
+  const StressDerived d = derive_stress(pt, 1e-2);
+  EXPECT_NEAR(d.eta, 2.0 * eta0, 1e-12 * eta0);
+  EXPECT_NEAR(d.p, 0.0, 1e-15);
+  EXPECT_EQ(d.theta_minus_deg, 0.0);
+}
+
 TEST(Isolated, DiskDoesNotTurnUnderPureShear) {
   Config c = single(0.0);
   c.shear.protocol = "pure";
