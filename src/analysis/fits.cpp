@@ -70,6 +70,25 @@ std::vector<double> phi_j_candidates(const std::vector<double>& phi) {
   for (double d : {0.0005, 0.002, 0.005, 0.01, 0.02, 0.04}) c.push_back(lo - d);
   return c;
 }
+
+// Starts {phi_J, c_1 .. c_k} of a model linear in its coefficients at fixed phi_J: for each
+// candidate phi_J, the weighted linear fit of y0 on the k columns row(phi - phi_J).
+template <class Row>
+std::vector<std::vector<double>> linear_starts(const std::vector<double>& phi,
+                                               const std::vector<double>& y0,
+                                               const std::vector<double>& w, std::size_t k,
+                                               Row row) {
+  std::vector<std::vector<double>> starts;
+  for (double pj : phi_j_candidates(phi)) {
+    std::vector<std::vector<double>> A;
+    for (double f : phi) A.push_back(row(f - pj));
+    std::vector<double> b = linear_fit(A, y0, w);
+    if (b.size() != k) continue;
+    b.insert(b.begin(), pj);
+    starts.push_back(std::move(b));
+  }
+  return starts;
+}
 } // namespace
 
 FitResult fit_phi_j_power(const std::vector<double>& phi, const std::vector<double>& y0,
@@ -96,14 +115,8 @@ FitResult fit_phi_j_power(const std::vector<double>& phi, const std::vector<doub
 FitResult fit_phi_j_linear(const std::vector<double>& phi, const std::vector<double>& y0,
                            const std::vector<double>& err) {
   if (phi.empty()) return {};
-  const auto w = inv_var(err);
-  std::vector<std::vector<double>> starts;
-  for (double pj : phi_j_candidates(phi)) {
-    std::vector<std::vector<double>> A;
-    for (double f : phi) A.push_back({f - pj});
-    const auto b = linear_fit(A, y0, w);
-    if (b.size() == 1) starts.push_back({pj, b[0]});
-  }
+  const auto starts = linear_starts(phi, y0, inv_var(err), 1,
+                                    [](double d) { return std::vector<double>{d}; });
   return weighted_fit(
       phi.size(), y0, err,
       [&](const std::vector<double>& q, std::size_t i) { return q[1] * (phi[i] - q[0]); }, starts);
@@ -112,14 +125,8 @@ FitResult fit_phi_j_linear(const std::vector<double>& phi, const std::vector<dou
 FitResult fit_phi_j_quadratic(const std::vector<double>& phi, const std::vector<double>& y0,
                               const std::vector<double>& err) {
   if (phi.empty()) return {};
-  const auto w = inv_var(err);
-  std::vector<std::vector<double>> starts;
-  for (double pj : phi_j_candidates(phi)) {
-    std::vector<std::vector<double>> A;
-    for (double f : phi) A.push_back({f - pj, (f - pj) * (f - pj)});
-    const auto b = linear_fit(A, y0, w);
-    if (b.size() == 2) starts.push_back({pj, b[0], b[1]});
-  }
+  const auto starts = linear_starts(phi, y0, inv_var(err), 2,
+                                    [](double d) { return std::vector<double>{d, d * d}; });
   const ModelFn model = [&](const std::vector<double>& q, std::size_t i) {
     const double d = phi[i] - q[0];
     return q[1] * d + q[2] * d * d;
