@@ -139,12 +139,14 @@ SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles& p, const Box& box
   const double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict R = p.R.data(), * __restrict a = p.a.data();
   const double* __restrict ux = f.ux.data(), * __restrict uy = f.uy.data();
   double *fx = f.fx.data(), *fy = f.fy.data(), *tau = f.tau.data();
+  PackedParticle* __restrict pk = f.pack.data();
+  detail::pack_rods(0, p.size(), x, y, ux, uy, a, R, pk);
   const std::size_t np = nl.pairs();
   const ImageBox b = box.image();
   for (std::size_t k0 = 0; k0 < np; k0 += B) {
     const std::size_t m = std::min(B, np - k0);
     const std::int32_t* __restrict I = first + k0, * __restrict J = nbr + k0;
-    detail::rod_load(m, I, J, x, y, ux, uy, a, R, s);
+    detail::rod_load(m, I, J, pk, s);
     detail::rod_block(static_cast<int>(m), b, s.dx, s.dy, s.uxi, s.uyi, s.uxj, s.uyj,
                       s.ai, s.aj, s.d, bfx, bfy, bti, btj, s.flag);
     // the first particle's sums in registers, as in disk_forces_blocked
@@ -263,7 +265,12 @@ void compute_forces(const Particles& p, const Box& box, const NeighborList& nl, 
     want_totals ? disk_loop(p, box, nl, f, tot, contacts) : disk_forces_blocked(p, box, nl, f, tot);
     return;
   }
-  want_totals ? rod_loop(p, box, nl, f, tot, contacts) : rod_forces_blocked(p, box, nl, f, tot);
+  if (want_totals) {
+    rod_loop(p, box, nl, f, tot, contacts);
+    return;
+  }
+  if (f.pack.size() != p.size()) f.pack.resize(p.size()); // once per run, not per step
+  rod_forces_blocked(p, box, nl, f, tot);
 }
 
 } // namespace shearjam

@@ -25,8 +25,17 @@ static_assert(kParticleTask == kParticleChunk, "the force passes and the per-par
 struct PairInputs {
   const std::int32_t *first, *nbr;
   const double *x, *y, *R, *a, *ux, *uy;
+  const PackedParticle* pk;
   ImageBox b;
 };
+
+// Spine directions and packed inputs of particles [i0, i0 + m) (rods).
+SHEARJAM_MULTIVERSION void prepare_rods(std::size_t i0, std::size_t m, const Particles& p,
+                                        ForceField& f) {
+  sin_cos_array(p.theta.data() + i0, f.uy.data() + i0, f.ux.data() + i0, m);
+  detail::pack_rods(i0, i0 + m, p.x.data(), p.y.data(), f.ux.data(), f.uy.data(), p.a.data(),
+                    p.R.data(), f.pack.data());
+}
 
 // Pass 1 writes each pair's results side by side (disks: force on i; rods: force on i and the
 // two torques), so that the gather touches one cache line per pair, not one per quantity.
@@ -52,7 +61,7 @@ SHEARJAM_MULTIVERSION void rod_pairs(std::size_t k0, std::size_t k1, const PairI
   for (std::size_t k = k0; k < k1; k += B) {
     const std::size_t m = std::min(B, k1 - k);
     const std::int32_t *I = in.first + k, *J = in.nbr + k;
-    detail::rod_load(m, I, J, in.x, in.y, in.ux, in.uy, in.a, in.R, s);
+    detail::rod_load(m, I, J, in.pk, s);
     detail::rod_block(static_cast<int>(m), in.b, s.dx, s.dy, s.uxi, s.uyi, s.uxj,
                       s.uyj, s.ai, s.aj, s.d, bfx, bfy, bti, btj, s.flag);
     for (std::size_t q = 0; q < m; ++q) {
@@ -128,8 +137,10 @@ void compute_forces_threaded(const Particles& p, const Box& box, const NeighborL
   const std::size_t particle_tasks = (n + kParticleTask - 1) / kParticleTask;
   f.tally.assign(particle_tasks, ForceTotals{});
   const std::int32_t* start = nl.start().data();
-  const PairInputs in{nl.first().data(), nl.nbr().data(), p.x.data(),  p.y.data(), p.R.data(),
-                      p.a.data(),        f.ux.data(),     f.uy.data(), box.image()};
+  if (!f.disks && f.pack.size() != n) f.pack.resize(n); // once per run, not per step
+  const PairInputs in{nl.first().data(), nl.nbr().data(), p.x.data(),  p.y.data(),
+                      p.R.data(),        p.a.data(),      f.ux.data(), f.uy.data(),
+                      f.pack.data(),     box.image()};
   const bool disks = f.disks;
 #pragma omp parallel num_threads(f.threads)
   {
@@ -138,7 +149,7 @@ void compute_forces_threaded(const Particles& p, const Box& box, const NeighborL
       for (std::size_t q = 0; q < particle_tasks; ++q) {
         const std::size_t i0 = chunk_at(q, particle_tasks) * kParticleTask,
                           m = std::min(kParticleTask, n - i0);
-        sin_cos_array(p.theta.data() + i0, f.uy.data() + i0, f.ux.data() + i0, m);
+        prepare_rods(i0, m, p, f);
       }
     }
 #pragma omp for schedule(static)

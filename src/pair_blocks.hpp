@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstring>
 
 #include "shearjam/box.hpp"
 #include "shearjam/contact.hpp"
@@ -59,22 +60,77 @@ struct RodScratch {
   alignas(64) double flag[kPairBlock]; // 0: no contact, 1: contact, 2: redo with pair_force
 };
 
+// The packed inputs of particles [i0, i1) (see PackedParticle): one vectorisable loop.
 __attribute__((always_inline)) inline void
-rod_load(std::size_t m, const std::int32_t* __restrict I, const std::int32_t* __restrict J,
-         const double* __restrict x, const double* __restrict y, const double* __restrict ux,
-         const double* __restrict uy, const double* __restrict a, const double* __restrict R,
-         RodScratch& s) {
-  for (std::size_t q = 0; q < m; ++q) {
-    const std::int32_t i = I[q], j = J[q];
-    s.dx[q] = x[i] - x[j];
-    s.dy[q] = y[i] - y[j];
-    s.uxi[q] = ux[i];
-    s.uyi[q] = uy[i];
-    s.uxj[q] = ux[j];
-    s.uyj[q] = uy[j];
-    s.ai[q] = a[i];
-    s.aj[q] = a[j];
-    s.d[q] = R[i] + R[j];
+pack_rods(std::size_t i0, std::size_t i1, const double* __restrict x, const double* __restrict y,
+          const double* __restrict ux, const double* __restrict uy, const double* __restrict a,
+          const double* __restrict R, PackedParticle* __restrict pk) {
+  for (std::size_t i = i0; i < i1; ++i)
+    pk[i] = {x[i], y[i], ux[i], uy[i], a[i], R[i], 0.0, 0.0};
+}
+
+// Eight doubles as one value (GCC vector extension): eight pairs' inputs at a time, lowered to
+// one AVX-512 register, two AVX2 or four SSE2 registers by each multiversioned clone.
+typedef double V8 __attribute__((vector_size(64)));
+typedef std::int64_t V8i __attribute__((vector_size(64)));
+
+// Columns x, y, ux, uy, a, R of the packed rows pk[idx[0..7]]: an 8 x 8 transpose in
+// registers (three rounds of two-source shuffles), instead of 48 lane-by-lane loads.
+__attribute__((always_inline)) inline void packed_columns(const PackedParticle* __restrict pk,
+                                                          const std::int32_t* __restrict idx,
+                                                          V8 (&c)[6]) {
+  V8 r[8];
+  for (int q = 0; q < 8; ++q) std::memcpy(&r[q], &pk[idx[q]], sizeof(V8));
+  V8 t[8], u[8];
+  for (int q = 0; q < 8; q += 2) { // t: (r_q[k], r_q+1[k]) pairs, even k then odd k
+    t[q] = __builtin_shuffle(r[q], r[q + 1], V8i{0, 8, 2, 10, 4, 12, 6, 14});
+    t[q + 1] = __builtin_shuffle(r[q], r[q + 1], V8i{1, 9, 3, 11, 5, 13, 7, 15});
+  }
+  for (int h = 0; h < 8; h += 4) // u[h + k']: rows h..h+3 of columns k', k' + 4 (k' = 0..3)
+    for (int e = 0; e < 2; ++e) {
+      u[h + e] = __builtin_shuffle(t[h + e], t[h + 2 + e], V8i{0, 1, 8, 9, 4, 5, 12, 13});
+      u[h + 2 + e] = __builtin_shuffle(t[h + e], t[h + 2 + e], V8i{2, 3, 10, 11, 6, 7, 14, 15});
+    }
+  for (int k = 0; k < 4; ++k) { // u[k] holds column k (and k + 4) of rows 0..3, u[4 + k] of 4..7
+    c[k] = __builtin_shuffle(u[k], u[4 + k], V8i{0, 1, 2, 3, 8, 9, 10, 11});
+    if (k < 2) c[k + 4] = __builtin_shuffle(u[k], u[4 + k], V8i{4, 5, 6, 7, 12, 13, 14, 15});
+  }
+}
+
+// Rods: the per-pair inputs of a block, from the packed particles into contiguous scratch.
+// Eight pairs at a time through packed_columns, the rest one by one; the same subtractions and
+// sums as reading the particle arrays, so the same bits.
+__attribute__((always_inline)) inline void rod_load(std::size_t m, const std::int32_t* __restrict I,
+                                                    const std::int32_t* __restrict J,
+                                                    const PackedParticle* __restrict pk,
+                                                    RodScratch& s) {
+  std::size_t q = 0;
+  for (; q + 8 <= m; q += 8) {
+    V8 ci[6], cj[6];
+    packed_columns(pk, I + q, ci);
+    packed_columns(pk, J + q, cj);
+    const V8 dx = ci[0] - cj[0], dy = ci[1] - cj[1], d = ci[5] + cj[5];
+    std::memcpy(s.dx + q, &dx, sizeof(V8));
+    std::memcpy(s.dy + q, &dy, sizeof(V8));
+    std::memcpy(s.uxi + q, &ci[2], sizeof(V8));
+    std::memcpy(s.uyi + q, &ci[3], sizeof(V8));
+    std::memcpy(s.uxj + q, &cj[2], sizeof(V8));
+    std::memcpy(s.uyj + q, &cj[3], sizeof(V8));
+    std::memcpy(s.ai + q, &ci[4], sizeof(V8));
+    std::memcpy(s.aj + q, &cj[4], sizeof(V8));
+    std::memcpy(s.d + q, &d, sizeof(V8));
+  }
+  for (; q < m; ++q) {
+    const PackedParticle &pi = pk[I[q]], &pj = pk[J[q]];
+    s.dx[q] = pi.x - pj.x;
+    s.dy[q] = pi.y - pj.y;
+    s.uxi[q] = pi.ux;
+    s.uyi[q] = pi.uy;
+    s.uxj[q] = pj.ux;
+    s.uyj[q] = pj.uy;
+    s.ai[q] = pi.a;
+    s.aj[q] = pj.a;
+    s.d[q] = pi.R + pj.R;
   }
 }
 

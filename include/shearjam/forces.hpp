@@ -22,6 +22,13 @@ struct ForceTotals {
   std::int32_t crossed_i = -1, crossed_j = -1; // first crossing pair found
 };
 
+// One particle's pair-kernel inputs in one cache line (rods' forces-only kernels): a pair then
+// loads two lines instead of nine scattered doubles, and eight pairs' inputs are transposed
+// in registers (pair_blocks.hpp). Rebuilt at every evaluation; the arithmetic is unchanged.
+struct alignas(64) PackedParticle {
+  double x, y, ux, uy, a, R, unused0, unused1;
+};
+
 // Per-particle elastic force and torque (output of the pair loop), plus scratch.
 struct ForceField {
   std::vector<double> fx, fy, tau; // elastic force (k_e/2R_s) and torque (k_e) on each particle
@@ -31,6 +38,7 @@ struct ForceField {
   // from parallel_min particles on (below, one thread is faster on this machine: README).
   int threads = 1;
   std::size_t parallel_min = 8192; // = kParallelMin (parallel.hpp); tests set 0
+  std::vector<PackedParticle> pack; // rods' forces-only kernels (resized once, not per step)
   std::vector<double> pair_out; // per pair: force on i (and torques on i, j) (threaded scratch)
   std::vector<ForceTotals> tally;         // per-task blow-up counts (threaded scratch)
   void resize(std::size_t n) {
