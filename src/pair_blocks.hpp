@@ -60,27 +60,19 @@ struct RodScratch {
   alignas(64) double flag[kPairBlock]; // 0: no contact, 1: contact, 2: redo with pair_force
 };
 
-// The packed inputs of particles [i0, i1) (see PackedParticle): one vectorisable loop.
-__attribute__((always_inline)) inline void
-pack_rods(std::size_t i0, std::size_t i1, const double* __restrict x, const double* __restrict y,
-          const double* __restrict ux, const double* __restrict uy, const double* __restrict a,
-          const double* __restrict R, PackedParticle* __restrict pk) {
-  for (std::size_t i = i0; i < i1; ++i)
-    pk[i] = {x[i], y[i], ux[i], uy[i], a[i], R[i], 0.0, 0.0};
-}
-
 // Eight doubles as one value (GCC vector extension): eight pairs' inputs at a time, lowered to
 // one AVX-512 register, two AVX2 or four SSE2 registers by each multiversioned clone.
 typedef double V8 __attribute__((vector_size(64)));
+// V8 values pass between always_inline helpers only (never across a call), so the baseline
+// clone's ABI note about 64-byte vectors does not apply.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
 typedef std::int64_t V8i __attribute__((vector_size(64)));
 
-// Columns x, y, ux, uy, a, R of the packed rows pk[idx[0..7]]: an 8 x 8 transpose in
-// registers (three rounds of two-source shuffles), instead of 48 lane-by-lane loads.
-__attribute__((always_inline)) inline void packed_columns(const PackedParticle* __restrict pk,
-                                                          const std::int32_t* __restrict idx,
-                                                          V8 (&c)[6]) {
-  V8 r[8];
-  for (int q = 0; q < 8; ++q) std::memcpy(&r[q], &pk[idx[q]], sizeof(V8));
+// out[k][q] = in[q][k] for the first `cols` columns k: an 8 x 8 transpose in registers (three
+// rounds of two-source shuffles; the unused columns' shuffles are dead code).
+template <int cols>
+__attribute__((always_inline)) inline void transpose8(const V8 (&r)[8], V8 (&c)[cols]) {
   V8 t[8], u[8];
   for (int q = 0; q < 8; q += 2) { // t: (r_q[k], r_q+1[k]) pairs, even k then odd k
     t[q] = __builtin_shuffle(r[q], r[q + 1], V8i{0, 8, 2, 10, 4, 12, 6, 14});
@@ -92,10 +84,49 @@ __attribute__((always_inline)) inline void packed_columns(const PackedParticle* 
       u[h + 2 + e] = __builtin_shuffle(t[h + e], t[h + 2 + e], V8i{2, 3, 10, 11, 6, 7, 14, 15});
     }
   for (int k = 0; k < 4; ++k) { // u[k] holds column k (and k + 4) of rows 0..3, u[4 + k] of 4..7
-    c[k] = __builtin_shuffle(u[k], u[4 + k], V8i{0, 1, 2, 3, 8, 9, 10, 11});
-    if (k < 2) c[k + 4] = __builtin_shuffle(u[k], u[4 + k], V8i{4, 5, 6, 7, 12, 13, 14, 15});
+    if (k < cols) c[k] = __builtin_shuffle(u[k], u[4 + k], V8i{0, 1, 2, 3, 8, 9, 10, 11});
+    if (k + 4 < cols)
+      c[k + 4] = __builtin_shuffle(u[k], u[4 + k], V8i{4, 5, 6, 7, 12, 13, 14, 15});
   }
 }
+
+__attribute__((always_inline)) inline V8 load8(const double* p) {
+  V8 v;
+  std::memcpy(&v, p, sizeof(V8));
+  return v;
+}
+__attribute__((always_inline)) inline void store8(double* p, const V8& v) {
+  std::memcpy(p, &v, sizeof(V8));
+}
+
+// The packed inputs of particles [i0, i1) (see PackedParticle): eight particles' columns
+// transposed into their eight rows at a time, the rest one by one.
+__attribute__((always_inline)) inline void
+pack_rods(std::size_t i0, std::size_t i1, const double* __restrict x, const double* __restrict y,
+          const double* __restrict ux, const double* __restrict uy, const double* __restrict a,
+          const double* __restrict R, PackedParticle* __restrict pk) {
+  std::size_t i = i0;
+  for (; i + 8 <= i1; i += 8) {
+    const V8 zero{};
+    const V8 cols[8] = {load8(x + i),  load8(y + i), load8(ux + i), load8(uy + i),
+                        load8(a + i),  load8(R + i), zero,          zero};
+    V8 rows[8];
+    transpose8<8>(cols, rows);
+    for (int q = 0; q < 8; ++q) std::memcpy(&pk[i + q], &rows[q], sizeof(V8));
+  }
+  for (; i < i1; ++i) pk[i] = {x[i], y[i], ux[i], uy[i], a[i], R[i], 0.0, 0.0};
+}
+
+// Columns x, y, ux, uy, a, R of the packed rows pk[idx[0..7]], instead of 48 lane-by-lane loads.
+__attribute__((always_inline)) inline void packed_columns(const PackedParticle* __restrict pk,
+                                                          const std::int32_t* __restrict idx,
+                                                          V8 (&c)[6]) {
+  V8 r[8];
+  for (int q = 0; q < 8; ++q) std::memcpy(&r[q], &pk[idx[q]], sizeof(V8));
+  transpose8<6>(r, c);
+}
+
+#pragma GCC diagnostic pop
 
 // Rods: the per-pair inputs of a block, from the packed particles into contiguous scratch.
 // Eight pairs at a time through packed_columns, the rest one by one; the same subtractions and
@@ -110,15 +141,15 @@ __attribute__((always_inline)) inline void rod_load(std::size_t m, const std::in
     packed_columns(pk, I + q, ci);
     packed_columns(pk, J + q, cj);
     const V8 dx = ci[0] - cj[0], dy = ci[1] - cj[1], d = ci[5] + cj[5];
-    std::memcpy(s.dx + q, &dx, sizeof(V8));
-    std::memcpy(s.dy + q, &dy, sizeof(V8));
-    std::memcpy(s.uxi + q, &ci[2], sizeof(V8));
-    std::memcpy(s.uyi + q, &ci[3], sizeof(V8));
-    std::memcpy(s.uxj + q, &cj[2], sizeof(V8));
-    std::memcpy(s.uyj + q, &cj[3], sizeof(V8));
-    std::memcpy(s.ai + q, &ci[4], sizeof(V8));
-    std::memcpy(s.aj + q, &cj[4], sizeof(V8));
-    std::memcpy(s.d + q, &d, sizeof(V8));
+    store8(s.dx + q, dx);
+    store8(s.dy + q, dy);
+    store8(s.uxi + q, ci[2]);
+    store8(s.uyi + q, ci[3]);
+    store8(s.uxj + q, cj[2]);
+    store8(s.uyj + q, cj[3]);
+    store8(s.ai + q, ci[4]);
+    store8(s.aj + q, cj[4]);
+    store8(s.d + q, d);
   }
   for (; q < m; ++q) {
     const PackedParticle &pi = pk[I[q]], &pj = pk[J[q]];
