@@ -40,12 +40,14 @@ SHEARJAM_MULTIVERSION void disk_forces_blocked(const Particles& p, const Box& bo
   const std::int32_t* __restrict first = nl.first().data(), * __restrict nbr = nl.nbr().data();
   const double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict R = p.R.data();
   double *fx = f.fx.data(), *fy = f.fy.data();
+  PackedDisk* __restrict pk = f.disk_pack.data();
+  detail::pack_disks(0, p.size(), x, y, R, pk);
   const std::size_t np = nl.pairs();
   const ImageBox b = box.image();
   for (std::size_t k0 = 0; k0 < np; k0 += B) {
     const std::size_t m = std::min(B, np - k0);
     const std::int32_t* __restrict I = first + k0, * __restrict J = nbr + k0;
-    const std::int64_t coincident = detail::disk_block(m, I, J, x, y, R, b, bgx, bgy);
+    const std::int64_t coincident = detail::disk_block(m, I, J, pk, b, bgx, bgy);
     // The first particle's sum is carried in registers while I[q] stays the same (pairs are
     // grouped by it, and no other pair touches it meanwhile): the same additions in the same
     // order as fx[I[q]] += gx, without a store-to-load chain through memory (6% of a step).
@@ -262,7 +264,12 @@ void compute_forces(const Particles& p, const Box& box, const NeighborList& nl, 
   std::fill(f.tau.begin(), f.tau.end(), 0.0);
   spine_directions(p, f);
   if (f.disks) {
-    want_totals ? disk_loop(p, box, nl, f, tot, contacts) : disk_forces_blocked(p, box, nl, f, tot);
+    if (want_totals) {
+      disk_loop(p, box, nl, f, tot, contacts);
+      return;
+    }
+    if (f.disk_pack.size() != p.size()) f.disk_pack.resize(p.size()); // once per run
+    disk_forces_blocked(p, box, nl, f, tot);
     return;
   }
   if (want_totals) {

@@ -26,6 +26,7 @@ struct PairInputs {
   const std::int32_t *first, *nbr;
   const double *x, *y, *R, *a, *ux, *uy;
   const PackedParticle* pk;
+  const PackedDisk* dpk;
   ImageBox b;
 };
 
@@ -37,6 +38,11 @@ SHEARJAM_MULTIVERSION void prepare_rods(std::size_t i0, std::size_t m, const Par
                     p.R.data(), f.pack.data());
 }
 
+SHEARJAM_MULTIVERSION void prepare_disks(std::size_t i0, std::size_t m, const Particles& p,
+                                         ForceField& f) {
+  detail::pack_disks(i0, i0 + m, p.x.data(), p.y.data(), p.R.data(), f.disk_pack.data());
+}
+
 // Pass 1 writes each pair's results side by side (disks: force on i; rods: force on i and the
 // two torques), so that the gather touches one cache line per pair, not one per quantity.
 SHEARJAM_MULTIVERSION void disk_pairs(std::size_t k0, std::size_t k1, const PairInputs& in,
@@ -45,7 +51,7 @@ SHEARJAM_MULTIVERSION void disk_pairs(std::size_t k0, std::size_t k1, const Pair
   for (std::size_t k = k0; k < k1; k += detail::kPairBlock) {
     const std::size_t m = std::min(detail::kPairBlock, k1 - k);
     const std::int32_t *I = in.first + k, *J = in.nbr + k;
-    if (detail::disk_block(m, I, J, in.x, in.y, in.R, in.b, bgx, bgy) > 0)
+    if (detail::disk_block(m, I, J, in.dpk, in.b, bgx, bgy) > 0)
         [[unlikely]]
       detail::locate_coincident(m, I, J, in.x, in.y, in.b, tally);
     double* o = out + 2 * k;
@@ -138,19 +144,18 @@ void compute_forces_threaded(const Particles& p, const Box& box, const NeighborL
   f.tally.assign(particle_tasks, ForceTotals{});
   const std::int32_t* start = nl.start().data();
   if (!f.disks && f.pack.size() != n) f.pack.resize(n); // once per run, not per step
+  if (f.disks && f.disk_pack.size() != n) f.disk_pack.resize(n);
   const PairInputs in{nl.first().data(), nl.nbr().data(), p.x.data(),  p.y.data(),
                       p.R.data(),        p.a.data(),      f.ux.data(), f.uy.data(),
-                      f.pack.data(),     box.image()};
+                      f.pack.data(),     f.disk_pack.data(), box.image()};
   const bool disks = f.disks;
 #pragma omp parallel num_threads(f.threads)
   {
-    if (!disks) {
 #pragma omp for schedule(static)
-      for (std::size_t q = 0; q < particle_tasks; ++q) {
-        const std::size_t i0 = chunk_at(q, particle_tasks) * kParticleTask,
-                          m = std::min(kParticleTask, n - i0);
-        prepare_rods(i0, m, p, f);
-      }
+    for (std::size_t q = 0; q < particle_tasks; ++q) {
+      const std::size_t i0 = chunk_at(q, particle_tasks) * kParticleTask,
+                        m = std::min(kParticleTask, n - i0);
+      disks ? prepare_disks(i0, m, p, f) : prepare_rods(i0, m, p, f);
     }
 #pragma omp for schedule(static)
     for (std::size_t q = 0; q < particle_tasks; ++q) {

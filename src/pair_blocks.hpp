@@ -12,62 +12,21 @@
 #include "shearjam/contact.hpp"
 #include "shearjam/forces.hpp"
 
+// V8 values pass between always_inline helpers only (never across a call), so the baseline
+// clone's ABI note about 64-byte vectors does not apply (to the end of this header).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wpsabi"
+
 namespace shearjam::detail {
 
 // Pairs per block: the block's scratch stays in L1 and the loop over it vectorises.
 inline constexpr std::size_t kPairBlock = 64;
 
-// Disks: force on i of each pair q < m of the block (I[q], J[q]) into gx, gy (k_e / 2R_s);
-// returns how many pairs have coincident centres (a blow-up, located by the caller). One
-// dependency-free loop: minimum image, overlap 1 - r/d_ij and |F|/r = overlap / (d_ij r) with
-// one division; branch-free since about half the listed pairs touch.
-__attribute__((always_inline)) inline std::int64_t
-disk_block(std::size_t m, const std::int32_t* __restrict I, const std::int32_t* __restrict J,
-           const double* __restrict x, const double* __restrict y, const double* __restrict R,
-           ImageBox b, double* __restrict gx, double* __restrict gy) {
-  std::int64_t coincident = 0;
-  for (std::size_t q = 0; q < m; ++q) {
-    const std::int32_t i = I[q], j = J[q];
-    double dx = x[i] - x[j], dy = y[i] - y[j];
-    Box::minimum_image(dx, dy, b);
-    const double r2 = dx * dx + dy * dy;
-    const double c = harmonic_contact(r2, std::max(std::sqrt(r2), 1e-300), R[i] + R[j]).c;
-    gx[q] = c * dx;
-    gy[q] = c * dy;
-    coincident += r2 == 0.0;
-  }
-  return coincident;
-}
-
-// The first coincident pair of a block in pair order, counted into tot (a blow-up: no normal).
-inline void locate_coincident(std::size_t m, const std::int32_t* I, const std::int32_t* J,
-                              const double* x, const double* y, ImageBox b,
-                              ForceTotals& tot) {
-  for (std::size_t q = 0; q < m; ++q) {
-    double dx = x[I[q]] - x[J[q]], dy = y[I[q]] - y[J[q]];
-    Box::minimum_image(dx, dy, b);
-    if (dx * dx + dy * dy == 0.0 && tot.crossed++ == 0) {
-      tot.crossed_i = I[q];
-      tot.crossed_j = J[q];
-    }
-  }
-}
-
-// Rods: the per-pair inputs of a block, gathered into contiguous scratch.
-struct RodScratch {
-  alignas(64) double dx[kPairBlock], dy[kPairBlock], uxi[kPairBlock], uyi[kPairBlock],
-      uxj[kPairBlock], uyj[kPairBlock], ai[kPairBlock], aj[kPairBlock], d[kPairBlock];
-  alignas(64) double flag[kPairBlock]; // 0: no contact, 1: contact, 2: redo with pair_force
-};
-
 // Eight doubles as one value (GCC vector extension): eight pairs' inputs at a time, lowered to
 // one AVX-512 register, two AVX2 or four SSE2 registers by each multiversioned clone.
 typedef double V8 __attribute__((vector_size(64)));
-// V8 values pass between always_inline helpers only (never across a call), so the baseline
-// clone's ABI note about 64-byte vectors does not apply.
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"
 typedef std::int64_t V8i __attribute__((vector_size(64)));
+typedef double V4 __attribute__((vector_size(32)));
 
 // out[k][q] = in[q][k] for the first `cols` columns k: an 8 x 8 transpose in registers (three
 // rounds of two-source shuffles; the unused columns' shuffles are dead code).
@@ -98,6 +57,102 @@ __attribute__((always_inline)) inline V8 load8(const double* p) {
 __attribute__((always_inline)) inline void store8(double* p, const V8& v) {
   std::memcpy(p, &v, sizeof(V8));
 }
+__attribute__((always_inline)) inline V4 load4(const void* p) {
+  V4 v;
+  std::memcpy(&v, p, sizeof(V4));
+  return v;
+}
+// The packed inputs of disks [i0, i1) (see PackedDisk): eight disks' columns transposed into
+// their rows at a time, the rest one by one.
+__attribute__((always_inline)) inline void
+pack_disks(std::size_t i0, std::size_t i1, const double* __restrict x, const double* __restrict y,
+           const double* __restrict R, PackedDisk* __restrict pk) {
+  std::size_t i = i0;
+  for (; i + 8 <= i1; i += 8) {
+    const V8 zero{};
+    const V8 cols[8] = {load8(x + i), load8(y + i), load8(R + i), zero, zero, zero, zero, zero};
+    V8 rows[8];
+    transpose8<8>(cols, rows);
+    for (int q = 0; q < 8; ++q) std::memcpy(&pk[i + q], &rows[q], sizeof(PackedDisk));
+  }
+  for (; i < i1; ++i) pk[i] = {x[i], y[i], R[i], 0.0};
+}
+
+// Columns x, y, R of the packed disks pk[idx[0..7]]: two 32-byte rows per register, then two
+// rounds of shuffles.
+__attribute__((always_inline)) inline void disk_columns(const PackedDisk* __restrict pk,
+                                                        const std::int32_t* __restrict idx,
+                                                        V8 (&c)[3]) {
+  V8 r[4]; // r[k] = rows 2k, 2k + 1
+  for (int k = 0; k < 4; ++k) // concatenated in registers (not through memory: no forwarding)
+    r[k] = __builtin_shufflevector(load4(&pk[idx[2 * k]]), load4(&pk[idx[2 * k + 1]]), 0, 1, 2, 3,
+                                   4, 5, 6, 7);
+  // (x, y) of rows 0..3 and 4..7, and R of them
+  const V8 a = __builtin_shuffle(r[0], r[1], V8i{0, 4, 8, 12, 1, 5, 9, 13});
+  const V8 e = __builtin_shuffle(r[2], r[3], V8i{0, 4, 8, 12, 1, 5, 9, 13});
+  const V8 ra = __builtin_shuffle(r[0], r[1], V8i{2, 6, 10, 14, 3, 7, 11, 15});
+  const V8 re = __builtin_shuffle(r[2], r[3], V8i{2, 6, 10, 14, 3, 7, 11, 15});
+  c[0] = __builtin_shuffle(a, e, V8i{0, 1, 2, 3, 8, 9, 10, 11});
+  c[1] = __builtin_shuffle(a, e, V8i{4, 5, 6, 7, 12, 13, 14, 15});
+  c[2] = __builtin_shuffle(ra, re, V8i{0, 1, 2, 3, 8, 9, 10, 11});
+}
+
+// Disks: force on i of each pair q < m of the block (I[q], J[q]) into gx, gy (k_e / 2R_s);
+// returns how many pairs have coincident centres (a blow-up, located by the caller). The
+// separations and contact distances are loaded eight pairs at a time (disk_columns), then one
+// dependency-free loop: minimum image, overlap 1 - r/d_ij and |F|/r = overlap / (d_ij r) with
+// one division; branch-free since about half the listed pairs touch.
+__attribute__((always_inline)) inline std::int64_t
+disk_block(std::size_t m, const std::int32_t* __restrict I, const std::int32_t* __restrict J,
+           const PackedDisk* __restrict pk, ImageBox b, double* __restrict gx,
+           double* __restrict gy) {
+  alignas(64) double sdx[kPairBlock], sdy[kPairBlock], sd[kPairBlock];
+  std::size_t q = 0;
+  for (; q + 8 <= m; q += 8) {
+    V8 ci[3], cj[3];
+    disk_columns(pk, I + q, ci);
+    disk_columns(pk, J + q, cj);
+    store8(sdx + q, ci[0] - cj[0]);
+    store8(sdy + q, ci[1] - cj[1]);
+    store8(sd + q, ci[2] + cj[2]);
+  }
+  for (; q < m; ++q) {
+    const PackedDisk &pi = pk[I[q]], &pj = pk[J[q]];
+    sdx[q] = pi.x - pj.x, sdy[q] = pi.y - pj.y, sd[q] = pi.R + pj.R;
+  }
+  std::int64_t coincident = 0;
+  for (q = 0; q < m; ++q) {
+    double dx = sdx[q], dy = sdy[q];
+    Box::minimum_image(dx, dy, b);
+    const double r2 = dx * dx + dy * dy;
+    const double c = harmonic_contact(r2, std::max(std::sqrt(r2), 1e-300), sd[q]).c;
+    gx[q] = c * dx;
+    gy[q] = c * dy;
+    coincident += r2 == 0.0;
+  }
+  return coincident;
+}
+
+// The first coincident pair of a block in pair order, counted into tot (a blow-up: no normal).
+inline void locate_coincident(std::size_t m, const std::int32_t* I, const std::int32_t* J,
+                              const double* x, const double* y, ImageBox b,
+                              ForceTotals& tot) {
+  for (std::size_t q = 0; q < m; ++q) {
+    double dx = x[I[q]] - x[J[q]], dy = y[I[q]] - y[J[q]];
+    Box::minimum_image(dx, dy, b);
+    if (dx * dx + dy * dy == 0.0 && tot.crossed++ == 0) {
+      tot.crossed_i = I[q];
+      tot.crossed_j = J[q];
+    }
+  }
+}
+
+// Rods: the per-pair inputs of a block, gathered into contiguous scratch.
+struct RodScratch {
+  alignas(64) double dx[kPairBlock], dy[kPairBlock], uxi[kPairBlock], uyi[kPairBlock],
+      uxj[kPairBlock], uyj[kPairBlock], ai[kPairBlock], aj[kPairBlock], d[kPairBlock];
+  alignas(64) double flag[kPairBlock]; // 0: no contact, 1: contact, 2: redo with pair_force
+};
 
 // The packed inputs of particles [i0, i1) (see PackedParticle): eight particles' columns
 // transposed into their eight rows at a time, the rest one by one.
@@ -125,8 +180,6 @@ __attribute__((always_inline)) inline void packed_columns(const PackedParticle* 
   for (int q = 0; q < 8; ++q) std::memcpy(&r[q], &pk[idx[q]], sizeof(V8));
   transpose8<6>(r, c);
 }
-
-#pragma GCC diagnostic pop
 
 // Rods: the per-pair inputs of a block, from the packed particles into contiguous scratch.
 // Eight pairs at a time through packed_columns, the rest one by one; the same subtractions and
@@ -228,3 +281,5 @@ __attribute__((always_inline)) inline bool rod_redo(const RodScratch& s, std::si
 }
 
 } // namespace shearjam::detail
+
+#pragma GCC diagnostic pop

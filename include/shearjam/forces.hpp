@@ -29,6 +29,11 @@ struct alignas(64) PackedParticle {
   double x, y, ux, uy, a, R, unused0, unused1;
 };
 
+// The disks' counterpart: x, y, R in half a cache line.
+struct alignas(32) PackedDisk {
+  double x, y, R, unused;
+};
+
 // Per-particle elastic force and torque (output of the pair loop), plus scratch.
 struct ForceField {
   std::vector<double> fx, fy, tau; // elastic force (k_e/2R_s) and torque (k_e) on each particle
@@ -39,6 +44,7 @@ struct ForceField {
   int threads = 1;
   std::size_t parallel_min = 8192; // = kParallelMin (parallel.hpp); tests set 0
   std::vector<PackedParticle> pack; // rods' forces-only kernels (resized once, not per step)
+  std::vector<PackedDisk> disk_pack; // disks' forces-only kernels (resized once)
   std::vector<double> pair_out; // per pair: force on i (and torques on i, j) (threaded scratch)
   std::vector<ForceTotals> tally;         // per-task blow-up counts (threaded scratch)
   void resize(std::size_t n) {
