@@ -107,10 +107,14 @@ inline EndpointForce endpoint_pair_force(Vec2 d, Vec2 ui, double ai, double Ri, 
   return e;
 }
 
-// The pair loop with endpoint_pair_force over the listed pairs (scalar: it serves the
-// minimiser, not the dynamics): forces and torques into f, energy, virial and touching pairs
-// into tot (contact types are not classified here: counts come from the paper's kernel).
+// The pair loop of this law over the listed pairs (FIRE's evaluation): forces and torques into
+// f, energy, virial and touching pairs into tot (contact types are not classified here: counts
+// come from the paper's kernel). Blocked and vectorised (src/endpoint_forces.cpp), with the
+// bits of compute_forces_endpoints_reference, the scalar loop over endpoint_pair_force.
 void compute_forces_endpoints(const Particles& p, const Box& box, const NeighborList& nl,
                               ForceField& f, ForceTotals& tot);
+void compute_forces_endpoints_reference(const Particles& p, const Box& box,
+                                        const NeighborList& nl, ForceField& f,
+                                        ForceTotals& tot);
 
 } // namespace shearjam

@@ -249,3 +249,48 @@ TEST(Fire, ToleranceScalesWithTheEnergy) {
   EXPECT_LT(scaled.iterations, strict.iterations);
   EXPECT_NEAR(scaled.energy, strict.energy, 1e-6 * strict.energy);
 }
+
+// The blocked, vectorised kernel FIRE uses has the bits of the scalar reference loop, for every
+// shape (disks through the four coincident terms, small and large alpha), with pairs out of
+// reach, touching in every way, exactly parallel (copied angles) and crossing (the first
+// crossing in pair order is the one reported). Exact equality: the blocked kernel promises the
+// same operations in the same order, so any difference is a bug, not rounding.
+TEST(EndpointContact, BlockedKernelHasTheReferenceBits) {
+  for (const double alpha : {0.0, 0.01, 1.0, 4.0}) {
+    for (const double L : {9.0 * (1.0 + alpha), 12.0 * (1.0 + alpha)}) { // dense, less dense
+      Particles p = make_bidisperse(64, alpha, 1.4);
+      Box box = Box::square(L, 0.3);
+      Rng rng(7);
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        p.x[i] = L * rng.uniform();
+        p.y[i] = L * rng.uniform();
+        p.theta[i] = i % 5 == 0 && i > 0 ? p.theta[i - 1] : 6.3 * rng.uniform();
+      }
+      NeighborList nl(0.3);
+      nl.build(p, box, 0.3);
+      ForceField f, g;
+      f.resize(p.size());
+      g.resize(p.size());
+      ForceTotals a, b;
+      compute_forces_endpoints(p, box, nl, f, a);
+      compute_forces_endpoints_reference(p, box, nl, g, b);
+      SCOPED_TRACE(testing::Message() << "alpha " << alpha << " L " << L);
+      EXPECT_GT(b.contacts, 10);
+      if (alpha > 0.5) {
+        EXPECT_GT(b.crossed, 0); // the crossing path is taken
+      }
+      EXPECT_EQ(a.contacts, b.contacts);
+      EXPECT_EQ(a.crossed, b.crossed);
+      EXPECT_EQ(a.crossed_i, b.crossed_i);
+      EXPECT_EQ(a.crossed_j, b.crossed_j);
+      EXPECT_EQ(a.energy, b.energy);
+      for (int k = 0; k < 4; ++k) EXPECT_EQ(a.virial[k], b.virial[k]) << k;
+      for (std::size_t i = 0; i < p.size(); ++i) {
+        EXPECT_EQ(f.fx[i], g.fx[i]) << i;
+        EXPECT_EQ(f.fy[i], g.fy[i]) << i;
+        EXPECT_EQ(f.tau[i], g.tau[i]) << i;
+        EXPECT_FALSE(std::signbit(f.fx[i]) != std::signbit(g.fx[i])) << i;
+      }
+    }
+  }
+}
