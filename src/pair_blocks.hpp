@@ -62,6 +62,7 @@ __attribute__((always_inline)) inline V4 load4(const void* p) {
   std::memcpy(&v, p, sizeof(V4));
   return v;
 }
+
 // The packed inputs of disks [i0, i1) (see PackedDisk): eight disks' columns transposed into
 // their rows at a time, the rest one by one.
 __attribute__((always_inline)) inline void
