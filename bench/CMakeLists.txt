@@ -1,6 +1,7 @@
 find_package(benchmark REQUIRED)
-add_executable(shearjam_bench bench_steps.cpp bench_kernels.cpp)
-target_link_libraries(shearjam_bench PRIVATE shearjam::core shearjam_warnings benchmark::benchmark benchmark::benchmark_main)
+add_executable(shearjam_bench bench_steps.cpp bench_kernels.cpp bench_machine.cpp)
+target_link_libraries(shearjam_bench PRIVATE shearjam::core shearjam_warnings benchmark::benchmark benchmark::benchmark_main
+  OpenMP::OpenMP_CXX)
 
 # Whole runs from pre-sheared states: the README's performance table (scripts/bench.sh).
 add_executable(shearjam_bench_runs bench_runs.cpp)

@@ -237,14 +237,20 @@ SHEARJAM_MULTIVERSION void rod_loop(const Particles& p, const Box& box, const Ne
   tot.contacts = by_type[0] + by_type[1] + by_type[2];
 }
 
+// How many a[i] are not zero: a count, not a short-circuit chain, and multiversioned, so it
+// vectorises (inlined into compute_forces it stayed a scalar compare-and-cmov loop at baseline
+// x86-64: 5% of a disk step at N = 1024).
+SHEARJAM_MULTIVERSION std::size_t count_nonzero(const double* __restrict a, std::size_t n) {
+  std::size_t c = 0;
+  for (std::size_t i = 0; i < n; ++i) c += a[i] != 0.0;
+  return c;
+}
+
 } // namespace
 
 void spine_directions(const Particles& p, ForceField& f) {
   const std::size_t n = p.size();
-  const double* __restrict a = p.a.data();
-  std::size_t rods = 0; // a count, not a short-circuit chain, so the loop vectorises
-  for (std::size_t i = 0; i < n; ++i) rods += a[i] != 0.0;
-  f.disks = rods == 0;
+  f.disks = count_nonzero(p.a.data(), n) == 0;
   if (f.disks) return; // disks: orientation enters neither forces nor drag
   sin_cos_array(p.theta.data(), f.uy.data(), f.ux.data(), n);
 }
