@@ -2,6 +2,7 @@
 // statement of which speed targets this machine cannot reach (docs/performance.md).
 //   BM_ForkJoin/T       one for_chunks region over kParallelMin elements with a near-empty
 //                       body on T threads: the cost of a fork, a static split and the join.
+//   BM_Barrier          one `omp barrier` of two threads inside an open region.
 //   BM_LineHandoff      two threads passing one written cache line back and forth: the time
 //                       for one handoff (what a thread pays to read data the other just wrote).
 //   BM_Triad/KiB        a[i] = b[i] + s c[i] over three arrays of KiB in total on one core:
@@ -31,6 +32,22 @@ void BM_ForkJoin(benchmark::State& state) {
 }
 BENCHMARK(BM_ForkJoin)->Arg(1)->Arg(2)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 
+// One barrier inside a region that stays open (what each `omp for` of a region ends with).
+void BM_Barrier(benchmark::State& state) {
+  constexpr int kBarriers = 10000;
+  for (auto _ : state) {
+#pragma omp parallel num_threads(2)
+    for (int k = 0; k < kBarriers; ++k) {
+#pragma omp barrier
+    }
+  }
+  // seconds per barrier (printed with an SI prefix: 1.4u = 1.4 us)
+  state.counters["per_barrier"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * kBarriers,
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+}
+BENCHMARK(BM_Barrier)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(1.0);
+
 void BM_LineHandoff(benchmark::State& state) {
   constexpr long kRounds = 20000;
   alignas(64) std::atomic<long> turn{0};
@@ -48,7 +65,7 @@ void BM_LineHandoff(benchmark::State& state) {
   }
   // per handoff: one write by one core, then its read (and the next write) by the other
   state.SetItemsProcessed(state.iterations() * 2 * kRounds);
-  state.counters["ns/handoff"] = benchmark::Counter(
+  state.counters["per_handoff"] = benchmark::Counter(
       static_cast<double>(state.iterations() * 2 * kRounds),
       benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }

@@ -248,9 +248,11 @@ SHEARJAM_MULTIVERSION std::size_t count_nonzero(const double* __restrict a, std:
 
 } // namespace
 
+bool all_disks(const Particles& p) { return count_nonzero(p.a.data(), p.size()) == 0; }
+
 void spine_directions(const Particles& p, ForceField& f) {
   const std::size_t n = p.size();
-  f.disks = count_nonzero(p.a.data(), n) == 0;
+  f.disks = all_disks(p);
   if (f.disks) return; // disks: orientation enters neither forces nor drag
   sin_cos_array(p.theta.data(), f.uy.data(), f.ux.data(), n);
 }

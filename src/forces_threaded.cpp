@@ -135,9 +135,7 @@ void compute_forces_threaded(const Particles& p, const Box& box, const NeighborL
                              ForceField& f, ForceTotals& tot) {
   tot = ForceTotals{};
   const std::size_t n = p.size(), np = nl.pairs();
-  std::size_t rods = 0;
-  for (std::size_t i = 0; i < n; ++i) rods += p.a[i] != 0.0;
-  f.disks = rods == 0;
+  f.disks = all_disks(p);
   // resize, not assign: no allocation once the arrays have reached the list's length
   f.pair_out.resize((f.disks ? 2 : 4) * np);
   const std::size_t particle_tasks = (n + kParticleTask - 1) / kParticleTask;

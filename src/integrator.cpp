@@ -55,6 +55,25 @@ SHEARJAM_MULTIVERSION void velocities_range(const Particles& p, const Mobility& 
   }
 }
 
+// Simple shear of disks (f.disks): what velocities_range<false> computes for them, without
+// the five arrays and the division that give exactly their constant angular velocity. For a
+// disk the torque is +0 (never written), so tau inv_a / I = +0, and c2 = 0 (ux, uy unset, x 0),
+// so f = 0.5 (1 - e 0) = 0.5: w = -rate 0.5 + 0 for every disk, the same bits.
+SHEARJAM_MULTIVERSION void velocities_disks(const Particles& p, const Mobility& m,
+                                            const ForceField& f, double rate, std::size_t b,
+                                            std::size_t e_, double* __restrict vx,
+                                            double* __restrict vy, double* __restrict w) {
+  const double *__restrict y = p.y.data(), *__restrict inv_area = m.inv_area.data(),
+               *__restrict fx = f.fx.data(), *__restrict fy = f.fy.data();
+  const double w0 = -rate * drag_f_e(0.0, 0.0) + 0.0;
+  for (std::size_t i = b; i < e_; ++i) {
+    const double inv_a = inv_area[i];
+    vx[i] = rate * y[i] + fx[i] * inv_a;
+    vy[i] = fy[i] * inv_a;
+    w[i] = w0;
+  }
+}
+
 } // namespace
 
 void overdamped_velocities(const Particles& p, const Mobility& m, const ForceField& f,
@@ -63,6 +82,8 @@ void overdamped_velocities(const Particles& p, const Mobility& m, const ForceFie
   for_chunks(p.size(), threads, [&](std::size_t b, std::size_t e) {
     if (pure_rate != 0.0)
       velocities_range<true>(p, m, f, pure_rate, b, e, vx, vy, w);
+    else if (f.disks)
+      velocities_disks(p, m, f, rate, b, e, vx, vy, w);
     else
       velocities_range<false>(p, m, f, rate, b, e, vx, vy, w);
   });

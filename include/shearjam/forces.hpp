@@ -66,6 +66,9 @@ struct ContactRecord {
 void compute_forces_threaded(const Particles& p, const Box& box, const NeighborList& nl,
                              ForceField& f, ForceTotals& tot);
 
+// Whether every particle is a disk (alpha = 0): a vectorised count over p.a.
+bool all_disks(const Particles& p);
+
 // Fills f.ux, f.uy (and f.disks) from p.theta. Called by compute_forces.
 void spine_directions(const Particles& p, ForceField& f);
 
