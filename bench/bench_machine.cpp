@@ -1,5 +1,6 @@
 // What the machine allows, independent of shearjam's kernels: the floors behind the README's
 // statement of which speed targets this machine cannot reach (docs/performance.md).
+//   BM_Clock            the clock the core runs at (a chain of one-cycle integer additions).
 //   BM_ForkJoin/T       one for_chunks region over kParallelMin elements with a near-empty
 //                       body on T threads: the cost of a fork, a static split and the join.
 //   BM_Barrier          one `omp barrier` of two threads inside an open region.
@@ -17,6 +18,25 @@
 using namespace shearjam;
 
 namespace {
+
+// The core's clock while it runs: a chain of dependent integer additions, one cycle each on
+// every x86-64 core (the VM reports only the nominal frequency and has no cycle counter).
+void BM_Clock(benchmark::State& state) {
+  constexpr long kAdds = 1 << 20;
+  long x = 0;
+  for (auto _ : state) {
+    for (long k = 0; k < kAdds; k += 8) {
+      asm volatile("add $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\t"
+                   "add $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\tadd $1, %0"
+                   : "+r"(x));
+    }
+  }
+  benchmark::DoNotOptimize(x);
+  // 10^9 additions per second (printed "Gadd=3.2/s": the clock is 3.2 GHz)
+  state.counters["Gadd"] = benchmark::Counter(static_cast<double>(state.iterations()) * kAdds * 1e-9,
+                                              benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_Clock)->Unit(benchmark::kMicrosecond);
 
 void BM_ForkJoin(benchmark::State& state) {
   const int T = static_cast<int>(state.range(0));
