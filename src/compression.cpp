@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <stdexcept>
 #include <vector>
 
 #include "shearjam/forces.hpp"
@@ -44,30 +45,44 @@ const char* to_string(JamOutcome o) {
   return "?";
 }
 
-JamOutcome compress_quasistatic(Particles& p, Box& box, NeighborList& nl, const JamConfig& jc,
-                                const FireParams& fp, QuasistaticState& st,
-                                const std::function<void(const QuasistaticState&, const Particles&,
-                                                         const Box&)>& on_minimized) {
+JamOutcome compress_quasistatic(
+    Particles& p, Box& box, NeighborList& nl, const JamConfig& jc, const FireParams& fp,
+    QuasistaticState& st,
+    const std::function<void(const QuasistaticState&, const Particles&, const Box&)>& on_minimized,
+    const MinimisationHooks& hooks) {
   ForceField f;
   const double n = static_cast<double>(p.size());
-  auto minimise = [&] {
-    st.last_iterations = 0;
-    for (int round = 1;; ++round) { // rounds: kMinimiseRounds (compression.hpp)
-      const FireResult r = fire_minimize(p, box, nl, 0.0, f, fp);
+  FireParams fr = fp;
+  if (hooks.on_progress)
+    fr.on_progress = [&](const FireProgress& m) { hooks.on_progress(st, p, box, m); };
+  // from: the FIRE state to continue st.round from (a resumed checkpoint), else from rest
+  auto minimise = [&](const FireProgress* from) {
+    if (!from) {
+      st.last_iterations = 0;
+      st.round = 1;
+    }
+    for (;; ++st.round) { // rounds: kMinimiseRounds (compression.hpp)
+      fr.resume = from;
+      from = nullptr; // a later round starts from rest
+      const FireResult r = fire_minimize(p, box, nl, 0.0, f, fr);
       if (r.stopped) return false;
       st.iterations += r.iterations;
       st.last_iterations += r.iterations;
       st.energy = r.energy / n;
       st.max_force = r.max_force;
       st.last_converged = r.converged;
-      if (r.converged || st.energy < jc.energy_low || round == kMinimiseRounds) break;
+      if (r.converged || st.energy < jc.energy_low || st.round >= kMinimiseRounds) break;
     }
+    st.round = 0;
     st.unconverged += !st.last_converged;
     st.minimized = true;
     on_minimized(st, p, box);
     return true;
   };
-  if (!st.minimized && !minimise()) return JamOutcome::Stopped;
+  if (hooks.resume && (st.minimized || st.round < 1))
+    throw std::invalid_argument("compress_quasistatic: a FIRE state to resume, but no "
+                                "minimisation in progress in the quasistatic state");
+  if (!st.minimized && !minimise(hooks.resume)) return JamOutcome::Stopped;
   for (;;) {
     if (st.energy >= jc.energy_low && st.energy <= jc.energy_high)
       return st.last_converged ? JamOutcome::Jammed : JamOutcome::Unconverged;
@@ -82,7 +97,7 @@ JamOutcome compress_quasistatic(Particles& p, Box& box, NeighborList& nl, const 
     ++st.compressions;
     st.minimized = false;
     rescale_to(p, box, nl, st.phi);
-    if (!minimise()) return JamOutcome::Stopped;
+    if (!minimise(nullptr)) return JamOutcome::Stopped;
   }
 }
 

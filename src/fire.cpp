@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fmt/format.h>
+#include <stdexcept>
 #include <vector>
 
 #include "shearjam/endpoint_contact.hpp"
@@ -22,12 +23,30 @@ double max_generalized_force(const Particles& p, const ForceField& f) {
 
 namespace {
 
-// The minimiser's state: velocities of the generalised coordinates and 1/l_i.
+// The minimiser's state: its progress (velocities of the generalised coordinates, step,
+// mixing; from rest or from a resumed state) and 1/l_i.
 struct FireState {
-  std::vector<double> vx, vy, vw, inv_l;
-  explicit FireState(const Particles& p) : vx(p.size()), vy(p.size()), vw(p.size()), inv_l(p.size()) {
+  FireProgress m;
+  std::vector<double>& vx; // = m.vx, m.vy, m.vw (the names the loop uses)
+  std::vector<double>& vy;
+  std::vector<double>& vw;
+  std::vector<double> inv_l;
+  FireState(const Particles& p, const FireParams& par)
+      : vx(m.vx), vy(m.vy), vw(m.vw), inv_l(p.size()) {
     for (std::size_t i = 0; i < p.size(); ++i) inv_l[i] = 1.0 / (kRotationScale * std::sqrt(p.I[i]));
+    if (par.resume) {
+      if (par.resume->vx.size() != p.size() || par.resume->vy.size() != p.size() ||
+          par.resume->vw.size() != p.size())
+        throw std::invalid_argument("fire_minimize: resumed state of another particle count");
+      m = *par.resume;
+    } else {
+      m.dt = par.dt_start;
+      m.alpha = par.alpha_start;
+      for (auto* v : {&m.vx, &m.vy, &m.vw}) v->assign(p.size(), 0.0);
+    }
   }
+  FireState(const FireState&) = delete;
+  FireState& operator=(const FireState&) = delete;
 };
 
 void evaluate(const Particles& p, const Box& box, NeighborList& nl, double g, ForceField& f,
@@ -64,11 +83,12 @@ FireResult fire_minimize(Particles& p, const Box& box, NeighborList& nl, double 
                          const FireParams& par) {
   const std::size_t n = p.size();
   f.resize(n);
-  FireState s(p);
+  FireState s(p, par);
   FireResult r;
-  double dt = par.dt_start, a = par.alpha_start;
-  double last_h = 0.0; // the last move's step, undone by half on an uphill move
-  int n_pos = 0;
+  // dt, mixing a, the last move's step (undone by half on an uphill move), uphill counter
+  double &dt = s.m.dt, &a = s.m.alpha, &last_h = s.m.last_h;
+  int& n_pos = s.m.n_pos;
+  const std::int64_t it0 = s.m.it;
   std::vector<ContactRecord> rec;
   // the residual with line contacts, from a sampled evaluation of the current configuration
   auto line_residual = [&] {
@@ -76,7 +96,11 @@ FireResult fire_minimize(Particles& p, const Box& box, NeighborList& nl, double 
     compute_forces(p, box, nl, f, tot, true, &rec);
     return line_contact_residual(p, f, rec).max_force;
   };
-  for (std::int64_t it = 0;; ++it) {
+  for (std::int64_t it = it0;; ++it) {
+    if (par.on_progress && it != it0 && par.progress_every > 0 && it % par.progress_every == 0) {
+      s.m.it = it;
+      par.on_progress(s.m);
+    }
     const bool check_energy =
         (par.energy_floor > 0.0 || par.force_scale_energy > 0.0) && (it & 63) == 0;
     evaluate(p, box, nl, g, f, r.totals, check_energy, it, par.law);
@@ -104,6 +128,10 @@ FireResult fire_minimize(Particles& p, const Box& box, NeighborList& nl, double 
     }
     if (it >= par.max_iterations) break;
     if (par.stop && *par.stop) {
+      if (par.on_progress) { // the state at the top of this iteration: nothing moved since
+        s.m.it = it;
+        par.on_progress(s.m);
+      }
       r.stopped = true;
       return r;
     }

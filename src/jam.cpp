@@ -65,6 +65,9 @@ nlohmann::json packing_statistics(const Particles& p, const Box& box, NeighborLi
           {"S2", std::hypot(c2, s2) / n}};
 }
 
+// FIRE's state inside a checkpoint (the "fire" object of jam-state.json; doubles exact)
+NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(FireProgress, it, dt, alpha, last_h, n_pos, vx, vy, vw)
+
 namespace {
 
 const char* const kJamFiles[] = {"config.toml",     "jam-state.json", "jam-state-0.gsd",
@@ -91,7 +94,8 @@ nlohmann::json state_json(const QuasistaticState& s) {
           {"rate_steps", s.rate_steps},
           {"rate_phi", s.rate_phi},
           {"rate_pressure", s.rate_pressure},
-          {"rate_reached", s.rate_reached}};
+          {"rate_reached", s.rate_reached},
+          {"round", s.round}};
 }
 
 QuasistaticState state_from(const nlohmann::json& j) {
@@ -111,15 +115,18 @@ QuasistaticState state_from(const nlohmann::json& j) {
   s.rate_phi = j.at("rate_phi");
   s.rate_pressure = j.at("rate_pressure");
   s.rate_reached = j.at("rate_reached");
+  s.round = j.value("round", 0); // absent before 0.2.8 (checkpoints between minimisations only)
   return s;
 }
 
 // A boundary of the protocol: state and particles, kept in memory so that a stop in the middle
-// of a minimisation writes the last complete one.
+// of a minimisation writes the last complete one; or, with `fire`, a state from inside a
+// minimisation (st.round > 0) that continues it exactly.
 struct Boundary {
   QuasistaticState st;
   Particles p;
   Box box;
+  std::optional<FireProgress> fire;
 };
 
 // Checkpoint: the snapshot goes to the slot the json does not name, then the json (written
@@ -136,6 +143,7 @@ public:
                         {"slot", slot_},
                         {"wall_seconds", wall_seconds},
                         {"config", config_}};
+    if (b.fire) j["fire"] = *b.fire; // inside a minimisation: its FIRE state
     write_file_atomic((dir_ / "jam-state.json").string(), j.dump(1) + "\n");
   }
   // Loads the checkpoint into b (b.p must hold the configured particles); returns wall seconds.
@@ -151,6 +159,7 @@ public:
         throw ConfigError(fmt::format("--resume: {} differs from the checkpointed compression's "
                                       "(use another --out for a new run)", key));
       b.st = state_from(j.at("state"));
+      if (j.contains("fire")) b.fire = j.at("fire").get<FireProgress>();
       slot_ = j.at("slot");
       wall = j.at("wall_seconds");
       fr = read_gsd_frame(gsd(slot_));
@@ -159,8 +168,13 @@ public:
     } catch (const GsdError& e) {
       throw CheckpointError(fmt::format("checkpoint {}: {}", js.string(), e.what()));
     }
-    if (fr.x.size() != b.p.size())
+    if (fr.x.size() != b.p.size() ||
+        (b.fire && (b.fire->vx.size() != b.p.size() || b.fire->vy.size() != b.p.size() ||
+                    b.fire->vw.size() != b.p.size())))
       throw CheckpointError(fmt::format("checkpoint {}: particle count differs from system.N", js.string()));
+    if (b.fire && (b.st.minimized || b.st.round < 1))
+      throw CheckpointError(
+          fmt::format("checkpoint {}: a FIRE state outside a minimisation", js.string()));
     b.box.set_square(fr.L);
     b.p.x = fr.x;
     b.p.y = fr.y;
@@ -228,8 +242,11 @@ JamResult jam(const Config& c, const JamOptions& opt) {
     r.already_finished = true;
     return r;
   }
-  Boundary cur{{}, make_bidisperse(static_cast<std::size_t>(c.system.N), c.system.alpha,
-                                   c.system.radius_ratio), {}};
+  Boundary cur{
+      {},
+      make_bidisperse(static_cast<std::size_t>(c.system.N), c.system.alpha, c.system.radius_ratio),
+      {},
+      {}};
   JamCheckpoint ckpt(dir, config_toml);
   double wall_before = 0.0;
   if (resuming) {
@@ -288,6 +305,23 @@ JamResult jam(const Config& c, const JamOptions& opt) {
       ckpt.save(last, wall());
     }
   }
+  auto since_ckpt = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - last_ckpt).count();
+  };
+  // Inside a long minimisation: a checkpoint every checkpoint_every seconds, and the state the
+  // stop flag ended it at (then written by the Stopped branch below), so that no minimisation
+  // has to start again on --resume.
+  MinimisationHooks hooks;
+  hooks.on_progress = [&](const QuasistaticState& s, const Particles& p, const Box& box,
+                          const FireProgress& m) {
+    const bool stopping = opt.stop && *opt.stop;
+    if (!stopping && since_ckpt() < c.output.checkpoint_every) return;
+    last = Boundary{s, p, box, m};
+    if (stopping) return;
+    ckpt.save(last, wall());
+    last_ckpt = std::chrono::steady_clock::now();
+  };
+  if (cur.fire) hooks.resume = &*cur.fire;
   if (outcome != JamOutcome::Stopped)
     outcome = compress_quasistatic(
         cur.p, cur.box, nl, c.jam, fp, cur.st,
@@ -295,13 +329,14 @@ JamResult jam(const Config& c, const JamOptions& opt) {
           last.st = s;
           last.p = p;
           last.box = box;
+          last.fire.reset();
           progress_line(opt.quiet, s);
-          const double since = std::chrono::duration<double>(std::chrono::steady_clock::now() - last_ckpt).count();
-          if (since >= c.output.checkpoint_every) {
+          if (since_ckpt() >= c.output.checkpoint_every) {
             ckpt.save(last, wall());
             last_ckpt = std::chrono::steady_clock::now();
           }
-        });
+        },
+        hooks);
   if (outcome == JamOutcome::Stopped) {
     ckpt.save(last, wall());
     throw Interrupted(fmt::format("stopped by a signal at compression step {}, phi {:.10f}; "

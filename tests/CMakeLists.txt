@@ -19,6 +19,7 @@ add_executable(shearjam_unit_tests
   unit/test_sweep_plan.cpp
   unit/test_trig.cpp
   unit/test_fire.cpp
+  unit/test_fire_resume.cpp
   unit/test_flow.cpp
   unit/test_threads.cpp
   unit/test_reorder.cpp

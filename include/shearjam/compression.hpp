@@ -34,6 +34,10 @@ struct QuasistaticState {
   bool last_converged = true;    // the last minimisation reached force_tol (or the floor)
   double energy = 0.0;           // minimised energy per particle at phi (k_e)
   double max_force = 0.0;        // residual generalised force of the last minimisation
+  // The round (1..kMinimiseRounds) of the minimisation in progress; 0 between minimisations.
+  // A state saved from inside a minimisation (MinimisationHooks) has minimized false, round
+  // > 0, and iterations, last_iterations, energy, max_force as at the start of that round.
+  int round = 0;
   // "rate" only: the compression that precedes the bisection (steps < 0: not done yet)
   std::int64_t rate_steps = -1;
   double rate_phi = 0.0, rate_pressure = 0.0;
@@ -52,13 +56,26 @@ enum class JamOutcome { Jammed, TooManySteps, StepUnderflow, Unconverged, Stoppe
 inline constexpr int kMinimiseRounds = 5;
 const char* to_string(JamOutcome o);
 
+// Checkpoints from inside a minimisation (one can take longer than a working session: an
+// alpha = 4, N = 1024 packing near jamming spent hours in one). on_progress(st, p, box, m) is
+// called from inside every minimisation, every FireParams::progress_every iterations and when
+// the stop flag ends it; (st, p, m) then continue it exactly: pass them back as the state, the
+// particles and `resume`.
+struct MinimisationHooks {
+  std::function<void(const QuasistaticState&, const Particles&, const Box&, const FireProgress&)>
+      on_progress;
+  const FireProgress* resume = nullptr; // continue st's minimisation (st.round > 0) from here
+};
+
 // Runs the quasistatic protocol from `st` (phi_init, dphi set; or a checkpointed state) to its
 // end. on_minimized(st, p, box) is called after every minimisation with the new boundary
-// state. On Stopped the particles are half-minimised: restore the last boundary state.
-JamOutcome compress_quasistatic(Particles& p, Box& box, NeighborList& nl, const JamConfig& jc,
-                                const FireParams& fp, QuasistaticState& st,
-                                const std::function<void(const QuasistaticState&, const Particles&,
-                                                         const Box&)>& on_minimized);
+// state. On Stopped the particles are half-minimised: restore the last boundary state, or the
+// last state hooks.on_progress was given.
+JamOutcome compress_quasistatic(
+    Particles& p, Box& box, NeighborList& nl, const JamConfig& jc, const FireParams& fp,
+    QuasistaticState& st,
+    const std::function<void(const QuasistaticState&, const Particles&, const Box&)>& on_minimized,
+    const MinimisationHooks& hooks = {});
 
 struct RateCompression {
   std::int64_t steps = 0;

@@ -11,6 +11,8 @@
 // "masses".
 #include <csignal>
 #include <cstdint>
+#include <functional>
+#include <vector>
 
 #include "shearjam/box.hpp"
 #include "shearjam/forces.hpp"
@@ -36,6 +38,17 @@ enum class MinimiserLaw { Paper, Endpoints };
 // 5.8e4 / 4.6e4 / > 1.2e6 re-minimising it compressed by 2e-5 with 0.2 / 0.3 / 0.5). 0.2 keeps
 // a margin from the edge.
 inline constexpr double kEndpointDtMax = 0.2;
+
+// The minimiser's state at the top of an iteration, before its force evaluation: with the
+// particles of that moment it determines the rest of the minimisation exactly. (The forces do
+// not depend on when the neighbour list was built: its rows are sorted and a listed pair out
+// of contact adds exact zeros, so a resumed minimisation with a fresh list has the same bits.)
+struct FireProgress {
+  std::int64_t it = 0;                        // the iteration about to be evaluated
+  double dt = 0.0, alpha = 0.0, last_h = 0.0; // time step, mixing, the last move's step
+  int n_pos = 0;                              // iterations since the last uphill move
+  std::vector<double> vx, vy, vw;             // generalised velocities (2R_s / t0)
+};
 
 struct FireParams {
   MinimiserLaw law = MinimiserLaw::Paper;
@@ -76,6 +89,13 @@ struct FireParams {
   // Polled every iteration: when non-zero the minimisation returns at once with stopped set
   // (the configuration is then half-minimised; the caller restores its own copy).
   const volatile std::sig_atomic_t* stop = nullptr;
+  // Resume a minimisation from this state (p holding its particles) instead of from rest.
+  const FireProgress* resume = nullptr;
+  // Called with the state at the top of every progress_every-th iteration (not the one a call
+  // starts at), and once more, with the state it stops at, when the stop flag ends the
+  // minimisation: what a checkpoint in the middle of a long minimisation saves.
+  std::function<void(const FireProgress&)> on_progress;
+  std::int64_t progress_every = 4096;
 };
 
 struct FireResult {

@@ -78,7 +78,8 @@ rc=$?
 set -e
 [ $rc -eq 2 ] && grep -q "already holds a run" err.txt || fail "occupied directory: exit $rc, $(cat err.txt)"
 
-# interrupted and resumed (checkpoints at every minimisation) = uninterrupted, bit for bit
+# interrupted and resumed (checkpoints at every minimisation, and from inside one: the FIRE
+# state, so that the interrupted minimisation continues) = uninterrupted, bit for bit
 printf '[system]\nN = 512\nalpha = 0.0\nseed = 2\n[jam]\nphi_init = 0.78\n[output]\ncheckpoint_every = 0.001\n' > big.toml
 "$SHEARJAM" jam big.toml --out full --quiet > /dev/null || fail "uninterrupted jam"
 "$SHEARJAM" jam big.toml --out cut --quiet > /dev/null 2> cut.err &
@@ -91,6 +92,8 @@ rc=$?
 set -e
 if [ $rc -eq 4 ]; then
   grep -q "checkpoint written" cut.err || fail "no checkpoint message: $(cat cut.err)"
+  grep -q '"fire"' cut/jam-state.json \
+    || echo "note: SIGTERM fell between two minimisations; the FIRE state was not exercised" >&2
   "$SHEARJAM" jam big.toml --out cut --resume --quiet > /dev/null || fail "resume"
 else
   echo "note: the compression finished before SIGTERM (exit $rc); resume not exercised" >&2
