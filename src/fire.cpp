@@ -9,6 +9,7 @@
 #include "shearjam/endpoint_contact.hpp"
 #include "shearjam/integrator.hpp"
 #include "shearjam/line_contacts.hpp"
+#include "shearjam/multiversion.hpp"
 
 namespace shearjam {
 
@@ -62,18 +63,39 @@ void evaluate(const Particles& p, const Box& box, NeighborList& nl, double g, Fo
                  it, 0.0);
 }
 
-// Moves every particle by h times its generalised velocity and wraps it into the box.
+// Every particle moved by h times its generalised velocity: free loops over raw non-aliasing
+// pointers, so they vectorise (the same operations as one loop per particle); returns how
+// many left the primary cell.
+SHEARJAM_MULTIVERSION std::size_t advance(std::size_t n, double h, double Lx, double Ly,
+                                          double* __restrict x, double* __restrict y,
+                                          double* __restrict th, const double* __restrict vx,
+                                          const double* __restrict vy, const double* __restrict vw,
+                                          const double* __restrict inv_l) {
+  std::size_t out = 0; // a count, not a branch
+  for (std::size_t i = 0; i < n; ++i) {
+    x[i] = x[i] + h * vx[i];
+    y[i] = y[i] + h * vy[i];
+    th[i] += h * vw[i] * inv_l[i];
+    out += (y[i] < 0.0) | (y[i] >= Ly) | (x[i] < 0.0) | (x[i] >= Lx);
+  }
+  return out;
+}
+
+// Moves every particle by h times its generalised velocity and wraps it into the box (the
+// rare particles that left it, in increasing index).
 void move(Particles& p, const Box& box, NeighborList& nl, double g, const FireState& s, double h) {
   const double Lx = box.Lx, Ly = box.Ly;
+  if (advance(p.size(), h, Lx, Ly, p.x.data(), p.y.data(), p.theta.data(), s.vx.data(), s.vy.data(),
+              s.vw.data(), s.inv_l.data()) == 0)
+    return;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    double x = p.x[i] + h * s.vx[i], y = p.y[i] + h * s.vy[i];
-    p.theta[i] += h * s.vw[i] * s.inv_l[i];
+    double x = p.x[i], y = p.y[i];
     if (y < 0.0 || y >= Ly || x < 0.0 || x >= Lx) {
       const Box::Shift sh = box.wrap(x, y);
       nl.on_wrap(i, sh.ny, sh.nx, box, g);
+      p.x[i] = x;
+      p.y[i] = y;
     }
-    p.x[i] = x;
-    p.y[i] = y;
   }
 }
 
