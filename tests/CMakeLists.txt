@@ -20,6 +20,7 @@ add_executable(shearjam_unit_tests
   unit/test_trig.cpp
   unit/test_fire.cpp
   unit/test_fire_resume.cpp
+  unit/test_velocities.cpp
   unit/test_flow.cpp
   unit/test_threads.cpp
   unit/test_reorder.cpp
