@@ -55,14 +55,16 @@ BENCHMARK(BM_ForceEvalRods)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ForcesOnlyDisks)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 BENCHMARK(BM_ForcesOnlyRods)->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 
-// The forces-only evaluation on T threads (second argument) at N (first): the threaded
-// two-pass kernels against the serial fused loop (T = 1).
+// The forces-only evaluation at N (first argument) on T threads (second), rods: from
+// kParallelMin particles by blocks (forces_blocks.cpp) of the third argument's particles
+// (0: kBlockParticles), on every T; below, the serial fused loop.
 void BM_ForcesThreads(benchmark::State& state) {
   const long N = state.range(0);
   System s = bench::warmed_system(N, 4.0, 0.90, 2000);
   ForceField f;
   f.resize(s.particles.size());
   f.threads = static_cast<int>(state.range(1));
+  if (state.range(2) > 0) f.block_particles = static_cast<std::size_t>(state.range(2));
   ForceTotals tot;
   for (auto _ : state) {
     compute_forces(s.particles, s.box, s.nlist, f, tot, false);
@@ -70,6 +72,14 @@ void BM_ForcesThreads(benchmark::State& state) {
   }
   state.SetItemsProcessed(state.iterations() * static_cast<long>(s.nlist.pairs()));
 }
-BENCHMARK(BM_ForcesThreads)->ArgsProduct({{1024, 16384}, {1, 2}})->Unit(benchmark::kMicrosecond)->MinTime(1.0);
+// (N, threads, particles per block: 0 = the default kBlockParticles)
+BENCHMARK(BM_ForcesThreads)
+    ->Args({1024, 1, 0})
+    ->Args({1024, 2, 0})
+    ->Args({16384, 1, 0})
+    ->Args({16384, 1, 16384}) // one block: the serial loop
+    ->Args({16384, 2, 0})
+    ->Args({16384, 2, 2048})
+    ->Args({16384, 2, 4096})->Unit(benchmark::kMicrosecond)->MinTime(1.0);
 
 } // namespace

@@ -6,7 +6,7 @@
 #include "shearjam/contact.hpp"
 #include "shearjam/multiversion.hpp"
 #include "shearjam/trig.hpp"
-#include "pair_blocks.hpp"
+#include "pair_scatter.hpp"
 
 namespace shearjam {
 namespace {
@@ -28,51 +28,16 @@ LoopView loop_view(const Particles& p, const Box& box, const NeighborList& nl, F
 }
 
 // Disks, forces only (the Heun predictor and every unsampled first stage: nearly all
-// evaluations). The flat pair list is processed in blocks: disk_block computes the forces of a
-// block in one dependency-free loop, which the compiler vectorises (the loads of x[j]
-// assembled lane by lane; IEEE arithmetic per lane, so the numbers are those of the scalar
-// code); a second loop scatters them to the two particles in pair order.
+// evaluations), over the whole list: pair_scatter.hpp's fused loop (the pair law a block of
+// 64 pairs at a time, vectorised; the scatter in pair order).
 SHEARJAM_MULTIVERSION void disk_forces_blocked(const Particles& p, const Box& box,
                                                const NeighborList& nl, ForceField& f,
                                                ForceTotals& tot) {
-  constexpr std::size_t B = detail::kPairBlock;
-  alignas(64) double bgx[B], bgy[B];
-  const std::int32_t* __restrict first = nl.first().data(), * __restrict nbr = nl.nbr().data();
-  const double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict R = p.R.data();
-  double *fx = f.fx.data(), *fy = f.fy.data();
   PackedDisk* __restrict pk = f.disk_pack.data();
-  detail::pack_disks(0, p.size(), x, y, R, pk);
-  const std::size_t np = nl.pairs();
-  const ImageBox b = box.image();
-  for (std::size_t k0 = 0; k0 < np; k0 += B) {
-    const std::size_t m = std::min(B, np - k0);
-    const std::int32_t* __restrict I = first + k0, * __restrict J = nbr + k0;
-    const std::int64_t coincident = detail::disk_block(m, I, J, pk, b, bgx, bgy);
-    // The first particle's sum is carried in registers while I[q] stays the same (pairs are
-    // grouped by it, and no other pair touches it meanwhile): the same additions in the same
-    // order as fx[I[q]] += gx, without a store-to-load chain through memory (6% of a step).
-    std::int32_t cur = I[0];
-    double sx = fx[cur], sy = fy[cur];
-    for (std::size_t q = 0; q < m; ++q) {
-      const double gx = bgx[q], gy = bgy[q];
-      const std::int32_t i = I[q];
-      if (i != cur) {
-        fx[cur] = sx;
-        fy[cur] = sy;
-        cur = i;
-        sx = fx[i];
-        sy = fy[i];
-      }
-      sx += gx;
-      sy += gy;
-      fx[J[q]] -= gx;
-      fy[J[q]] -= gy;
-    }
-    fx[cur] = sx;
-    fy[cur] = sy;
-    if (coincident > 0) [[unlikely]]
-      detail::locate_coincident(m, I, J, x, y, b, tot);
-  }
+  detail::pack_disks(0, p.size(), p.x.data(), p.y.data(), p.R.data(), pk);
+  detail::disk_scatter_range<false>(nl.pairs(), nl.first().data(), nl.nbr().data(), nullptr,
+                                    nullptr, pk, p.x.data(), p.y.data(), box.image(),
+                                    f.fx.data(), f.fy.data(), tot);
 }
 
 // Disks, sampled evaluations: forces plus stress, energy, contact counts and records. The
@@ -127,61 +92,16 @@ SHEARJAM_MULTIVERSION void disk_loop(const Particles& p, const Box& box, const N
   tot.by_type[0] = contacts;
 }
 
-// Rods, forces and torques only: the same blocking as disk_forces_blocked. The spine distance
-// (spine_distance, branch-free) and the force are evaluated for a whole block in one loop; a
-// pair with nearly parallel spines (the side-side midpoint rule) or crossed spines is redone
-// by the scalar kernel in the scatter pass, so every number equals pair_force's.
+// Rods, forces and torques only: the same fused loop (pair_scatter.hpp) over the whole list.
 SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles& p, const Box& box,
                                               const NeighborList& nl, ForceField& f,
                                               ForceTotals& tot) {
-  constexpr std::size_t B = detail::kPairBlock;
-  detail::RodScratch s;
-  alignas(64) double bfx[B], bfy[B], bti[B], btj[B];
-  const std::int32_t* __restrict first = nl.first().data(), * __restrict nbr = nl.nbr().data();
-  const double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict R = p.R.data(), * __restrict a = p.a.data();
-  const double* __restrict ux = f.ux.data(), * __restrict uy = f.uy.data();
-  double *fx = f.fx.data(), *fy = f.fy.data(), *tau = f.tau.data();
   PackedParticle* __restrict pk = f.pack.data();
-  detail::pack_rods(0, p.size(), x, y, ux, uy, a, R, pk);
-  const std::size_t np = nl.pairs();
-  const ImageBox b = box.image();
-  for (std::size_t k0 = 0; k0 < np; k0 += B) {
-    const std::size_t m = std::min(B, np - k0);
-    const std::int32_t* __restrict I = first + k0, * __restrict J = nbr + k0;
-    detail::rod_load(m, I, J, pk, s);
-    detail::rod_block(static_cast<int>(m), b, s.dx, s.dy, s.uxi, s.uyi, s.uxj, s.uyj,
-                      s.ai, s.aj, s.d, bfx, bfy, bti, btj, s.flag);
-    // the first particle's sums in registers, as in disk_forces_blocked
-    std::int32_t cur = I[0];
-    double sx = fx[cur], sy = fy[cur], st = tau[cur];
-    for (std::size_t q = 0; q < m; ++q) {
-      const std::int32_t i = I[q], j = J[q];
-      if (i != cur) {
-        fx[cur] = sx, fy[cur] = sy, tau[cur] = st;
-        cur = i;
-        sx = fx[i], sy = fy[i], st = tau[i];
-      }
-      double gx = bfx[q], gy = bfy[q], ti = bti[q], tj = btj[q];
-      if (s.flag[q] == 2.0) [[unlikely]] {
-        bool crossed = false;
-        if (!detail::rod_redo(s, q, R[i], R[j], gx, gy, ti, tj, crossed)) {
-          if (crossed && tot.crossed++ == 0) {
-            tot.crossed_i = i;
-            tot.crossed_j = j;
-          }
-          continue;
-        }
-      }
-      // no branch on flag == 0: a pair out of contact adds exact zeros
-      sx += gx;
-      sy += gy;
-      st += ti;
-      fx[j] -= gx;
-      fy[j] -= gy;
-      tau[j] += tj;
-    }
-    fx[cur] = sx, fy[cur] = sy, tau[cur] = st;
-  }
+  detail::pack_rods(0, p.size(), p.x.data(), p.y.data(), f.ux.data(), f.uy.data(), p.a.data(),
+                    p.R.data(), pk);
+  detail::rod_scatter_range<false>(nl.pairs(), nl.first().data(), nl.nbr().data(), nullptr,
+                                   nullptr, pk, p.R.data(), box.image(), f.fx.data(),
+                                   f.fy.data(), f.tau.data(), tot);
 }
 
 // Rods, sampled evaluations: forces, torques, stress, energy, contact types and records.
@@ -259,9 +179,9 @@ void spine_directions(const Particles& p, ForceField& f) {
 
 void compute_forces(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
                     ForceTotals& tot, bool want_totals, std::vector<ContactRecord>* contacts) {
-  if (!want_totals && f.threads > 1 && p.size() >= f.parallel_min) {
+  if (!want_totals && uses_blocks(f, p.size())) {
     if (contacts) contacts->clear();
-    compute_forces_threaded(p, box, nl, f, tot);
+    compute_forces_blocks(p, box, nl, f, tot);
     return;
   }
   tot = ForceTotals{};

@@ -1,6 +1,7 @@
 #include "shearjam/neighbor_list.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 
 #include "shearjam/geometry.hpp"
@@ -86,16 +87,8 @@ void NeighborList::fill_first() {
   for (std::size_t i = 0; i < n; ++i)
     std::fill(first_.begin() + start_[i], first_.begin() + start_[i + 1],
               static_cast<std::int32_t>(i));
-  // counting sort of the pairs by the chunk of their second particle, stable in the pair index
-  const std::size_t nc = (n + kChunk - 1) / kChunk;
-  in_start_.assign(nc + 1, 0);
-  for (std::size_t k = 0; k < np; ++k) ++in_start_[static_cast<std::size_t>(nbr_[k]) / kChunk + 1];
-  for (std::size_t c = 0; c < nc; ++c) in_start_[c + 1] += in_start_[c];
-  in_fill_.assign(in_start_.begin(), in_start_.end() - (nc > 0 ? 1 : 0));
-  in_pair_.resize(np);
-  for (std::size_t k = 0; k < np; ++k)
-    in_pair_[static_cast<std::size_t>(in_fill_[static_cast<std::size_t>(nbr_[k]) / kChunk]++)] =
-        static_cast<std::int32_t>(k);
+  static std::atomic<std::uint64_t> next{0};
+  generation_ = ++next;
 }
 
 void NeighborList::build(const Particles& p, const Box& box, double gamma_total) {

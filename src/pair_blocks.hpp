@@ -1,7 +1,7 @@
 #pragma once
 // The pair law of the forces-only kernels, written once for a block of listed pairs and used by
-// the serial fused loops (forces.cpp) and the threaded two-pass loops (forces_threaded.cpp), so
-// both compute every pair with the same expressions and hence the same bits. Private to src/.
+// the fused loops (pair_scatter.hpp: the whole list in forces.cpp, the blocks in
+// forces_blocks.cpp) and FIRE's endpoint kernel, so every pair has the same expressions. Private to src/.
 // Everything is always_inline so that each multiversioned clone gets its own vector code.
 #include <algorithm>
 #include <cmath>

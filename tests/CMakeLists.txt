@@ -9,6 +9,7 @@ add_executable(shearjam_unit_tests
   unit/test_box.cpp
   unit/test_stress.cpp
   unit/test_neighbor.cpp
+  unit/test_block_split.cpp
   unit/test_statistics.cpp
   unit/test_config.cpp
   unit/test_checkpoint.cpp

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "shearjam/block_split.hpp"
 #include "shearjam/box.hpp"
 #include "shearjam/geometry.hpp"
 #include "shearjam/neighbor_list.hpp"
@@ -39,14 +40,18 @@ struct ForceField {
   std::vector<double> fx, fy, tau; // elastic force (k_e/2R_s) and torque (k_e) on each particle
   std::vector<double> ux, uy;      // spine directions cos(theta), sin(theta); unset for disks
   bool disks = false;              // all particles are disks (alpha = 0)
-  // Threads of the forces-only evaluations (> 1: forces_threaded.cpp, the same bits), used
-  // from parallel_min particles on (below, one thread is faster on this machine: README).
+  // Threads of the forces-only evaluations of large systems (forces_blocks.cpp: the same bits
+  // for any count). From parallel_min particles on, and with more than one block of
+  // block_particles, those evaluations go by blocks on every thread count, one included, so
+  // that the bits never depend on it; below, the serial loop (one thread is faster there).
   int threads = 1;
-  std::size_t parallel_min = 8192; // = kParallelMin (parallel.hpp); tests set 0
+  std::size_t parallel_min = 8192;             // = kParallelMin (parallel.hpp); tests lower it
+  std::size_t block_particles = kBlockParticles; // block_split.hpp; tests lower it
   std::vector<PackedParticle> pack; // rods' forces-only kernels (resized once, not per step)
   std::vector<PackedDisk> disk_pack; // disks' forces-only kernels (resized once)
-  std::vector<double> pair_out; // per pair: force on i (and torques on i, j) (threaded scratch)
-  std::vector<ForceTotals> tally;         // per-task blow-up counts (threaded scratch)
+  BlockSplit split;                  // the list by blocks (rebuilt with the list)
+  std::vector<double> cfx, cfy, ctau; // per boundary slot: sums of the pairs between blocks
+  std::vector<ForceTotals> tally;     // per-task blow-up counts
   void resize(std::size_t n) {
     for (auto* v : {&fx, &fy, &tau, &ux, &uy}) v->assign(n, 0.0);
   }
@@ -61,10 +66,12 @@ struct ContactRecord {
   double s, t;               // closest points along the spines of i and j
 };
 
-// The forces-only evaluation (want_totals = false) on f.threads threads; compute_forces calls
-// it when f.threads > 1. Same bits as the serial loop for every thread count.
-void compute_forces_threaded(const Particles& p, const Box& box, const NeighborList& nl,
-                             ForceField& f, ForceTotals& tot);
+// The forces-only evaluation (want_totals = false) of a large system by blocks on f.threads
+// threads (forces_blocks.cpp); compute_forces calls it when uses_blocks(f, n). Same bits for
+// every thread count; they differ from the serial loop's by the order of the sums only.
+void compute_forces_blocks(const Particles& p, const Box& box, const NeighborList& nl,
+                           ForceField& f, ForceTotals& tot);
+bool uses_blocks(const ForceField& f, std::size_t n);
 
 // Whether every particle is a disk (alpha = 0): a vectorised count over p.a.
 bool all_disks(const Particles& p);

@@ -61,13 +61,9 @@ public:
   // The same pairs as a flat list: pair k is (first()[k], nbr()[k]), in the CSR order.
   const std::vector<std::int32_t>& first() const { return first_; }
   std::size_t pairs() const { return nbr_.size(); }
-  // The transposed list by chunks of kChunk particles: the pairs whose second particle lies in
-  // chunk c = [c kChunk, (c+1) kChunk) are in_pair()[in_start()[c] .. in_start()[c+1]), in
-  // increasing pair index. With it each chunk's forces can be summed in the pair order of the
-  // serial loop, chunk by chunk on any thread (the threaded kernels).
-  static constexpr std::size_t kChunk = 256;
-  const std::vector<std::int32_t>& in_start() const { return in_start_; }
-  const std::vector<std::int32_t>& in_pair() const { return in_pair_; }
+  // Identifies the list's current contents, unique in the process (a new value at every build
+  // and restore; a copy keeps it): what derived views of the list (block_split.hpp) key on.
+  std::uint64_t generation() const { return generation_; }
   std::uint64_t builds() const { return builds_; }
   double skin() const { return skin_; }
   // Threads for valid() and build() (the list and every decision are the same for any count).
@@ -106,7 +102,7 @@ public:
   }
 
 private:
-  void fill_first(); // first_, in_start_, in_pair_ from start_ and nbr_
+  void fill_first(); // first_ from start_ and nbr_; a new generation_
 
   double skin_;
   int threads_ = 1;
@@ -119,7 +115,7 @@ private:
   std::vector<double> xr_, yr_, thr_; // reference state at build
   std::vector<std::int32_t> start_, nbr_;
   std::vector<std::int32_t> first_; // derived from start_ (not checkpointed)
-  std::vector<std::int32_t> in_start_, in_pair_, in_fill_; // derived (not checkpointed)
+  std::uint64_t generation_ = 0;     // derived (not checkpointed)
   // cell-list scratch (kept to avoid allocation on rebuild)
   std::vector<std::int32_t> cell_head_, cell_next_, cell_of_;
   std::vector<double> ux_, uy_;

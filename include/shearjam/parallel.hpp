@@ -2,8 +2,8 @@
 // Threads without changing a bit. Work is split into chunks of a fixed size that depends only
 // on the problem (never on the thread count), the chunks go to an OpenMP team, and nothing
 // is summed in floating point across chunks: per-element loops give the same numbers for any
-// split, integer counts are exact, and every force sum keeps the serial pair order
-// (forces_threaded.cpp). So a run gives the same bits for every thread count, and resume, the
+// split, integer counts are exact, and every force sum has an order fixed by the list and the
+// blocks alone (block_split.hpp, forces_blocks.cpp). So a run gives the same bits for every thread count, and resume, the
 // sweep tests and the golden summaries hold with threads.
 #include <algorithm>
 #include <cstddef>

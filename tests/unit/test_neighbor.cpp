@@ -18,7 +18,9 @@ TEST_P(ForcePathVsAllPairs, ManySteps) {
   const double phi = alpha == 0.0 ? 0.86 : 0.90;
   // 1500 steps from strain 0.47 cross the offset reset at 0.5. Rate 1e-3 (1e-2 drives dense
   // rods from a random start through each other, which the engine reports as a blow-up).
-  System s = testing_support::sheared(256, alpha, phi, 1e-3, 0, 0.47);
+  // N = 1024: four chunks of 256 particles, so that the forces-only evaluation by blocks can be
+  // split into 2 and 4 blocks below.
+  System s = testing_support::sheared(1024, alpha, phi, 1e-3, 0, 0.47);
   ForceField f;
   f.resize(s.particles.size());
   ForceTotals tot;
@@ -58,19 +60,40 @@ TEST_P(ForcePathVsAllPairs, ManySteps) {
         EXPECT_NEAR(g.fy[i], r.fy[i], 1e-10 * scale);
         EXPECT_NEAR(g.tau[i], r.tau[i], 1e-10 * scale);
       }
-      // The threaded forces-only path (two passes, forces_threaded.cpp): the same bits as the
-      // serial one for every thread count, hence also within the reference's tolerance.
-      for (int threads : {2, 3}) {
-        ForceField h;
-        h.resize(s.particles.size());
-        h.threads = threads;
-        h.parallel_min = 0; // the threaded kernels even for these 256 particles
-        ForceTotals ht;
-        compute_forces(s.particles, s.box, s.nlist, h, ht, false);
-        EXPECT_EQ(ht.crossed, 0);
-        EXPECT_EQ(h.fx, g.fx) << threads << " threads";
-        EXPECT_EQ(h.fy, g.fy) << threads << " threads";
-        EXPECT_EQ(h.tau, g.tau) << threads << " threads";
+      // The forces-only evaluation by blocks (forces_blocks.cpp, the path of N >= 8192 on any
+      // thread count), here in 2 and 4 blocks: against the same reference, the same bits on
+      // 1, 2 and 3 threads, and equal to the serial loop but for the order of the sums (to
+      // 1e-13 of the largest entry: a few roundings of sums of ~10 terms).
+      for (std::size_t block : {512, 256}) {
+        ForceField one;
+        for (int threads : {1, 2, 3}) {
+          ForceField h;
+          h.resize(s.particles.size());
+          h.threads = threads;
+          h.parallel_min = 0;
+          h.block_particles = block;
+          ASSERT_TRUE(uses_blocks(h, s.particles.size()));
+          ForceTotals ht;
+          compute_forces(s.particles, s.box, s.nlist, h, ht, false);
+          EXPECT_EQ(ht.crossed, 0);
+          EXPECT_EQ(h.split.blocks, 1024 / block);
+          EXPECT_GT(h.split.x_first.size(), 0u); // some pairs between blocks
+          if (threads == 1) {
+            one = h;
+            for (std::size_t i = 0; i < h.fx.size(); ++i) {
+              EXPECT_NEAR(h.fx[i], r.fx[i], 1e-10 * scale);
+              EXPECT_NEAR(h.fy[i], r.fy[i], 1e-10 * scale);
+              EXPECT_NEAR(h.tau[i], r.tau[i], 1e-10 * scale);
+              EXPECT_NEAR(h.fx[i], g.fx[i], 1e-13 * scale);
+              EXPECT_NEAR(h.fy[i], g.fy[i], 1e-13 * scale);
+              EXPECT_NEAR(h.tau[i], g.tau[i], 1e-13 * scale);
+            }
+            continue;
+          }
+          EXPECT_EQ(h.fx, one.fx) << threads << " threads, block " << block;
+          EXPECT_EQ(h.fy, one.fy) << threads << " threads, block " << block;
+          EXPECT_EQ(h.tau, one.tau) << threads << " threads, block " << block;
+        }
       }
       double vscale = 0.0;
       for (double v : r.virial) vscale = std::max(vscale, std::abs(v));
@@ -122,6 +145,47 @@ TEST(ForcePaths, CrossedSpinesAreReportedByBoth) {
       EXPECT_EQ(tot.crossed, 1) << "alpha " << alpha << " variant " << variant;
       EXPECT_EQ(tot.crossed_i, 0);
       EXPECT_EQ(tot.crossed_j, 1);
+    }
+  }
+}
+
+// The evaluation by blocks reports crossed spines (rods) or coincident centres (disks) inside a
+// block and between blocks: 1024 particles on a square lattice of spacing 4 (no contacts), then
+// particle 1 moved onto particle 0 (both in block 0) and, second case, particle 300 onto
+// particle 2 (chunks 1 and 0: blocks 2 and 0 with blocks of 256). Counted once each, on any
+// thread count; the first reported in task order (block 0's own pairs come first).
+TEST(ForcePaths, CrossedSpinesAreReportedByBlocks) {
+  for (double alpha : {0.0, 2.0}) {
+    for (bool between : {false, true}) {
+      Particles p = make_bidisperse(1024, alpha, 1.0);
+      for (std::size_t i = 0; i < 1024; ++i) {
+        p.x[i] = 2.0 + 4.0 * static_cast<double>(i % 32);
+        p.y[i] = 2.0 + 4.0 * static_cast<double>(i / 32);
+        p.theta[i] = 0.1 * static_cast<double>(i % 7);
+      }
+      const Box box = Box::square(128.0);
+      p.x[1] = p.x[0], p.y[1] = p.y[0], p.theta[1] = p.theta[0] + 1.2;
+      if (between) p.x[300] = p.x[2], p.y[300] = p.y[2], p.theta[300] = p.theta[2] + 1.2;
+      NeighborList nl(0.3);
+      nl.build(p, box, 0.0);
+      for (int threads : {1, 2, 3}) {
+        ForceField f;
+        f.resize(1024);
+        f.threads = threads;
+        f.parallel_min = 0;
+        f.block_particles = 256;
+        ForceTotals tot;
+        compute_forces(p, box, nl, f, tot, false);
+        EXPECT_EQ(f.split.blocks, 4u);
+        EXPECT_EQ(tot.crossed, between ? 2 : 1) << "alpha " << alpha << ", " << threads;
+        EXPECT_EQ(tot.crossed_i, 0);
+        EXPECT_EQ(tot.crossed_j, 1);
+        if (between) {
+          ASSERT_EQ(f.split.x_first.size(), 1u); // the only pair between blocks
+          EXPECT_EQ(f.split.x_first[0], 2);
+          EXPECT_EQ(f.split.x_nbr[0], 300);
+        }
+      }
     }
   }
 }

@@ -1,0 +1,127 @@
+// The neighbour list split by blocks (block_split.hpp), checked against its definition pair by
+// pair: every listed pair exactly once, either among its block's own pairs (both particles in
+// the block, in list order) or among the pairs between blocks (in list order), with slots that
+// name exactly the particles that have such a pair, grouped by block. And the blocks are
+// regions of space for a row-ordered system: few pairs cross between them.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "sheared_state.hpp"
+#include "shearjam/block_split.hpp"
+#include "shearjam/parallel.hpp"
+
+using namespace shearjam;
+
+namespace {
+
+// Block of each particle straight from the definition: the q-th task of the interleaved
+// chunk order belongs to block q / (block / kParticleChunk).
+std::vector<std::size_t> blocks_by_definition(std::size_t n, std::size_t block) {
+  const std::size_t nc = (n + kParticleChunk - 1) / kParticleChunk;
+  std::vector<std::size_t> b(n);
+  for (std::size_t q = 0; q < nc; ++q)
+    for (std::size_t i = chunk_at(q, nc) * kParticleChunk;
+         i < std::min(n, (chunk_at(q, nc) + 1) * kParticleChunk); ++i)
+      b[i] = q / (block / kParticleChunk);
+  return b;
+}
+
+void check_split(const NeighborList& nl, std::size_t n, std::size_t block) {
+  BlockSplit s;
+  split_pairs(nl, n, block, s);
+  const std::vector<std::size_t> blk = blocks_by_definition(n, block);
+  ASSERT_EQ(s.blocks, *std::max_element(blk.begin(), blk.end()) + 1);
+  ASSERT_EQ(s.blocks, block_count(n, block));
+  // chunks: every particle in exactly the block of its definition
+  std::vector<int> seen(n, 0);
+  for (std::size_t b = 0; b < s.blocks; ++b)
+    for (std::int32_t q = s.chunk_start[b]; q < s.chunk_start[b + 1]; ++q) {
+      if (q > s.chunk_start[b]) EXPECT_LT(s.chunk_list[q - 1], s.chunk_list[q]);
+      const std::size_t c = static_cast<std::size_t>(s.chunk_list[q]);
+      for (std::size_t i = c * kParticleChunk; i < std::min(n, (c + 1) * kParticleChunk); ++i) {
+        ++seen[i];
+        EXPECT_EQ(blk[i], b);
+      }
+    }
+  for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(seen[i], 1) << i;
+  // pairs: the list's own pairs of each block and the pairs between, each in list order
+  std::vector<std::vector<std::pair<int, int>>> own(s.blocks);
+  std::vector<std::pair<int, int>> between;
+  std::set<int> boundary;
+  for (std::size_t k = 0; k < nl.pairs(); ++k) {
+    const int i = nl.first()[k], j = nl.nbr()[k];
+    if (blk[i] == blk[j]) {
+      own[blk[i]].push_back({i, j});
+    } else {
+      between.push_back({i, j});
+      boundary.insert(i);
+      boundary.insert(j);
+    }
+  }
+  for (std::size_t b = 0; b < s.blocks; ++b) {
+    ASSERT_EQ(static_cast<std::size_t>(s.own_start[b + 1] - s.own_start[b]), own[b].size());
+    for (std::size_t q = 0; q < own[b].size(); ++q) {
+      const std::size_t k = static_cast<std::size_t>(s.own_start[b]) + q;
+      EXPECT_EQ(s.own_first[k], own[b][q].first);
+      EXPECT_EQ(s.own_nbr[k], own[b][q].second);
+    }
+  }
+  ASSERT_EQ(s.x_first.size(), between.size());
+  ASSERT_EQ(s.boundary.size(), boundary.size());
+  for (std::size_t k = 0; k < between.size(); ++k) {
+    EXPECT_EQ(s.x_first[k], between[k].first);
+    EXPECT_EQ(s.x_nbr[k], between[k].second);
+    EXPECT_EQ(s.boundary[static_cast<std::size_t>(s.x_sfirst[k])], between[k].first);
+    EXPECT_EQ(s.boundary[static_cast<std::size_t>(s.x_snbr[k])], between[k].second);
+  }
+  for (std::size_t b = 0; b < s.blocks; ++b)
+    for (std::int32_t q = s.boundary_start[b]; q < s.boundary_start[b + 1]; ++q) {
+      EXPECT_EQ(blk[static_cast<std::size_t>(s.boundary[q])], b);
+      EXPECT_TRUE(boundary.count(s.boundary[q]));
+      if (q > s.boundary_start[b]) EXPECT_LT(s.boundary[q - 1], s.boundary[q]);
+    }
+}
+
+} // namespace
+
+TEST(BlockSplit, MatchesItsDefinitionPairByPair) {
+  // 1000 particles: an odd last chunk (232 particles) and, with 512, an odd last block
+  for (double alpha : {0.0, 4.0}) {
+    System s = testing_support::sheared(1000, alpha, alpha == 0.0 ? 0.84 : 0.90, 1e-3, 50);
+    for (std::size_t block : {256, 512, 768, 1024}) check_split(s.nlist, s.particles.size(), block);
+  }
+}
+
+TEST(BlockSplit, BlockSizeMustBeWholeChunks) {
+  EXPECT_THROW(block_count(1000, 100), std::invalid_argument);
+  EXPECT_THROW(block_count(1000, 0), std::invalid_argument);
+  EXPECT_EQ(block_count(1000, 256), 4u);
+  EXPECT_EQ(block_count(16384, kBlockParticles), 2u);
+  EXPECT_EQ(block_count(8192, kBlockParticles), 1u);
+}
+
+// A random start of 32768 rods is numbered along rows (init.hpp): its 4 blocks of 8192 are
+// bands of the box, since each block takes the same rows from both species' halves of the
+// index range. A pair crosses between blocks when it spans one of the 4 band edges: a fraction
+// of about 4 <|dy|> / L = 4 x 2.5 / 522 = 1.9% of the pairs (L = 522 at phi 0.85; rods of
+// length up to 7 listed at a mean |dy| ~ 2.5); measured 2.0%, bound 3%. The same start
+// numbered at random gives 75% (1 - 1/4, measured): what the bound guards against.
+TEST(BlockSplit, BlocksAreBandsOfTheBox) {
+  Config c;
+  c.system.N = 32768;
+  c.system.alpha = 4.0;
+  c.system.phi = 0.85;
+  System s(c);
+  BlockSplit b;
+  s.nlist.invalidate();
+  EXPECT_THROW(split_pairs(NeighborList(), s.particles.size(), kBlockParticles, b),
+               std::invalid_argument); // a list never built
+  s.nlist.build(s.particles, s.box, s.strain());
+  split_pairs(s.nlist, s.particles.size(), kBlockParticles, b);
+  ASSERT_EQ(b.blocks, 4u);
+  const double between =
+      static_cast<double>(b.x_first.size()) / static_cast<double>(s.nlist.pairs());
+  EXPECT_LT(between, 0.03);
+  EXPECT_GT(between, 0.0);
+}
