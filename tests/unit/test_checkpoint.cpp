@@ -113,6 +113,23 @@ TEST(Checkpoint, ContinuationIsBitForBit) {
   EXPECT_GT(a.nlist.builds(), 2u); // the window includes rebuilds
 }
 
+// A system of two force blocks (N = 9000 > kBlockParticles, block_split.hpp) continues bit for
+// bit too, resumed on another thread count: the split is rebuilt from the restored list, and
+// the order of every sum depends on the list alone.
+TEST(Checkpoint, ContinuationByBlocksIsBitForBit) {
+  TmpDir d;
+  System a = testing_support::sheared(9000, 4.0, 0.85, 1e-3, 200, 0.45);
+  const Config c = a.config;
+  save_checkpoint(d.file("c.bin"), a.state());
+  const auto builds0 = a.nlist.builds();
+  for (int k = 0; k < 1500; ++k) a.advance(nullptr);
+  EXPECT_GT(a.nlist.builds(), builds0); // the window includes rebuilds
+  System b(c, load_checkpoint(d.file("c.bin")));
+  b.set_threads(2);
+  for (int k = 0; k < 1500; ++k) b.advance(nullptr);
+  expect_same_dynamics(a, b);
+}
+
 // The same with the renumbering of large systems switched on for these 128 particles
 // (reorder.hpp): renumberings inside the window, checkpointed in the middle of the sequence
 // (the tags travel in the file), and the continuation is still bit for bit.
