@@ -13,13 +13,38 @@
 
 namespace shearjam {
 
-double max_generalized_force(const Particles& p, const ForceField& f) {
+namespace {
+
+// The largest squared generalised force over [0, n): max(|F_i|^2, tau_i^2 / I_i). Eight running
+// maxima, each over every eighth particle, so that the loop (and its division) vectorises; a
+// maximum is exact in any order, and none of these non-negative values is -0 or NaN (a NaN is
+// skipped by either form of the select), so the result is the one of the plain loop.
+SHEARJAM_MULTIVERSION double max_force2(std::size_t n, const double* __restrict fx,
+                                        const double* __restrict fy, const double* __restrict tau,
+                                        const double* __restrict I) {
+  constexpr std::size_t L = 8;
+  double m[L] = {0, 0, 0, 0, 0, 0, 0, 0};
+  std::size_t i = 0;
+  for (; i + L <= n; i += L)
+    for (std::size_t l = 0; l < L; ++l) {
+      const double t = tau[i + l] * tau[i + l] / I[i + l];
+      const double f2 = fx[i + l] * fx[i + l] + fy[i + l] * fy[i + l];
+      const double v = f2 < t ? t : f2;
+      m[l] = m[l] < v ? v : m[l];
+    }
   double m2 = 0.0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double t = f.tau[i] * f.tau[i] / p.I[i];
-    m2 = std::max(m2, std::max(f.fx[i] * f.fx[i] + f.fy[i] * f.fy[i], t));
+  for (; i < n; ++i) {
+    const double t = tau[i] * tau[i] / I[i];
+    m2 = std::max(m2, std::max(fx[i] * fx[i] + fy[i] * fy[i], t));
   }
-  return std::sqrt(m2);
+  for (double x : m) m2 = std::max(m2, x);
+  return m2;
+}
+
+} // namespace
+
+double max_generalized_force(const Particles& p, const ForceField& f) {
+  return std::sqrt(max_force2(p.size(), f.fx.data(), f.fy.data(), f.tau.data(), p.I.data()));
 }
 
 namespace {
@@ -79,6 +104,35 @@ SHEARJAM_MULTIVERSION std::size_t advance(std::size_t n, double h, double Lx, do
     out += (y[i] < 0.0) | (y[i] >= Ly) | (x[i] < 0.0) | (x[i] >= Lx);
   }
   return out;
+}
+
+// FIRE's mixing, v = (1 - a) v + mix F for every particle; returns the largest
+// max(vx^2 + vy^2, vw^2). Vectorised like max_force2 (eight running maxima: the same maximum).
+SHEARJAM_MULTIVERSION double mix_velocities(std::size_t n, double a, double mix,
+                                            double* __restrict vx, double* __restrict vy,
+                                            double* __restrict vw, const double* __restrict fx,
+                                            const double* __restrict fy,
+                                            const double* __restrict tau,
+                                            const double* __restrict inv_l) {
+  constexpr std::size_t L = 8;
+  double m[L] = {0, 0, 0, 0, 0, 0, 0, 0};
+  auto one = [&](std::size_t i) {
+    vx[i] = (1.0 - a) * vx[i] + mix * fx[i];
+    vy[i] = (1.0 - a) * vy[i] + mix * fy[i];
+    vw[i] = (1.0 - a) * vw[i] + mix * tau[i] * inv_l[i];
+    const double v2 = vx[i] * vx[i] + vy[i] * vy[i], w2 = vw[i] * vw[i];
+    return v2 < w2 ? w2 : v2;
+  };
+  std::size_t i = 0;
+  for (; i + L <= n; i += L)
+    for (std::size_t l = 0; l < L; ++l) {
+      const double v = one(i + l);
+      m[l] = m[l] < v ? v : m[l];
+    }
+  double m2 = 0.0;
+  for (; i < n; ++i) m2 = std::max(m2, one(i));
+  for (double x : m) m2 = std::max(m2, x);
+  return m2;
 }
 
 // Moves every particle by h times its generalised velocity and wraps it into the box (the
@@ -187,12 +241,8 @@ FireResult fire_minimize(Particles& p, const Box& box, NeighborList& nl, double 
       ff += f.fx[i] * f.fx[i] + f.fy[i] * f.fy[i] + fw * fw;
     }
     const double mix = ff > 0.0 ? a * std::sqrt(vv / ff) : 0.0;
-    for (std::size_t i = 0; i < n; ++i) {
-      s.vx[i] = (1.0 - a) * s.vx[i] + mix * f.fx[i];
-      s.vy[i] = (1.0 - a) * s.vy[i] + mix * f.fy[i];
-      s.vw[i] = (1.0 - a) * s.vw[i] + mix * f.tau[i] * s.inv_l[i];
-      vmax2 = std::max(vmax2, std::max(s.vx[i] * s.vx[i] + s.vy[i] * s.vy[i], s.vw[i] * s.vw[i]));
-    }
+    vmax2 = mix_velocities(n, a, mix, s.vx.data(), s.vy.data(), s.vw.data(), f.fx.data(),
+                           f.fy.data(), f.tau.data(), s.inv_l.data());
     // no particle moves more than max_move in one iteration
     const double vmax = std::sqrt(vmax2);
     const double h = vmax * dt > par.max_move ? par.max_move / vmax : dt;

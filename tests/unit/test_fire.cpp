@@ -216,3 +216,35 @@ TEST(Compression, IsolatedParticlesFollowTheHost) {
     EXPECT_EQ(p.theta[i], q.theta[i]);
   }
 }
+
+// The residual FIRE converges on, max_i max(|F_i|, |tau_i| / sqrt(I_i)) (vectorised over eight
+// running maxima), equals the plain maximum wherever the largest entry sits: in any of the
+// eight lanes, in the tail past the last multiple of eight, as a force or as a torque.
+TEST(Fire, MaxGeneralizedForceIsThePlainMaximum) {
+  const std::size_t n = 1003; // 125 groups of eight and a tail of 3
+  Particles p = make_bidisperse(n, 2.0, 1.4);
+  ForceField f;
+  f.resize(n);
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (std::size_t i = 0; i < n; ++i) f.fx[i] = u(rng), f.fy[i] = u(rng), f.tau[i] = u(rng);
+  auto plain = [&] {
+    double m = 0.0;
+    for (std::size_t i = 0; i < n; ++i)
+      m = std::max({m, std::hypot(f.fx[i], f.fy[i]), std::abs(f.tau[i]) / std::sqrt(p.I[i])});
+    return m;
+  };
+  for (std::size_t at : {std::size_t{0}, std::size_t{5}, std::size_t{7}, std::size_t{500},
+                         std::size_t{1000}, std::size_t{1002}})
+    for (bool torque : {false, true}) {
+      const double fx = f.fx[at], fy = f.fy[at], tau = f.tau[at];
+      if (torque)
+        f.tau[at] = 40.0 * std::sqrt(p.I[at]);
+      else
+        f.fx[at] = 40.0, f.fy[at] = 0.0;
+      EXPECT_NEAR(max_generalized_force(p, f), 40.0, 1e-12) << at << " " << torque;
+      EXPECT_NEAR(max_generalized_force(p, f), plain(), 1e-12) << at << " " << torque;
+      f.fx[at] = fx, f.fy[at] = fy, f.tau[at] = tau;
+    }
+  EXPECT_NEAR(max_generalized_force(p, f), plain(), 1e-12);
+}
