@@ -71,12 +71,17 @@ void run_task(std::size_t t, const Particles& p, ImageBox b, ForceField& f) {
                       p, f, b, f.cfx.data(), f.cfy.data(), f.ctau.data(), tally);
     return;
   }
-  for (std::int32_t q = s.chunk_start[t]; q < s.chunk_start[t + 1]; ++q) {
+  // zero the block's sums, one fill per run of consecutive chunks (a block is two such runs)
+  for (std::int32_t q = s.chunk_start[t]; q < s.chunk_start[t + 1];) {
+    std::int32_t r = q + 1;
+    while (r < s.chunk_start[t + 1] && s.chunk_list[r] == s.chunk_list[r - 1] + 1) ++r;
     const std::size_t i0 = static_cast<std::size_t>(s.chunk_list[q]) * kParticleChunk,
-                      i1 = std::min(n, i0 + kParticleChunk);
+                      i1 = std::min(n, static_cast<std::size_t>(s.chunk_list[r - 1] + 1) *
+                                           kParticleChunk);
     std::fill(f.fx.begin() + i0, f.fx.begin() + i1, 0.0);
     std::fill(f.fy.begin() + i0, f.fy.begin() + i1, 0.0);
     std::fill(f.tau.begin() + i0, f.tau.begin() + i1, 0.0);
+    q = r;
   }
   const auto k0 = static_cast<std::size_t>(s.own_start[t]),
              k1 = static_cast<std::size_t>(s.own_start[t + 1]);
