@@ -1,9 +1,9 @@
 // Forces-only evaluation of a large system by blocks of particles (block_split.hpp), on any
 // number of threads with the same bits. Three phases, each split into fixed tasks:
-//  1. spine directions and packed inputs, chunk by chunk;
-//  2. tasks: every block's own pairs into its particles' sums (which start from zero), and the
-//     pairs between blocks into the compact slot sums - all with the serial fused loop
-//     (pair_scatter.hpp), so each task is the one-thread kernel on its share of the list;
+//  1. every block: its particles' spine directions and packed inputs, then its own pairs into
+//     their sums (from zero) with the serial fused loop (pair_scatter.hpp), so each block is
+//     the one-thread kernel on its share of the list;
+//  2. the pairs between blocks into the compact slot sums, by the same loop;
 //  3. block by block, each boundary particle's slot sum added to its own.
 // No floating-point sum is shared between tasks and every sum has a fixed order, so which
 // thread runs which task changes no bit.
@@ -71,13 +71,16 @@ void run_task(std::size_t t, const Particles& p, ImageBox b, ForceField& f) {
                       p, f, b, f.cfx.data(), f.cfy.data(), f.ctau.data(), tally);
     return;
   }
-  // zero the block's sums, one fill per run of consecutive chunks (a block is two such runs)
+  // the block's packed inputs and zeroed sums, per run of consecutive chunks (a block is two
+  // runs), just before its pairs read them: in this core's L2, not fetched back from L3 or
+  // memory as after one packing pass over every particle (N = 262144: 8-16 MB of records)
   for (std::int32_t q = s.chunk_start[t]; q < s.chunk_start[t + 1];) {
     std::int32_t r = q + 1;
     while (r < s.chunk_start[t + 1] && s.chunk_list[r] == s.chunk_list[r - 1] + 1) ++r;
     const std::size_t i0 = static_cast<std::size_t>(s.chunk_list[q]) * kParticleChunk,
                       i1 = std::min(n, static_cast<std::size_t>(s.chunk_list[r - 1] + 1) *
                                            kParticleChunk);
+    f.disks ? prepare_disks(i0, i1 - i0, p, f) : prepare_rods(i0, i1 - i0, p, f);
     std::fill(f.fx.begin() + i0, f.fx.begin() + i1, 0.0);
     std::fill(f.fy.begin() + i0, f.fy.begin() + i1, 0.0);
     std::fill(f.tau.begin() + i0, f.tau.begin() + i1, 0.0);
@@ -126,24 +129,15 @@ void compute_forces_blocks(const Particles& p, const Box& box, const NeighborLis
   f.tally.assign(tasks, ForceTotals{});
   if (!f.disks && f.pack.size() != n) f.pack.resize(n); // once per run, not per step
   if (f.disks && f.disk_pack.size() != n) f.disk_pack.resize(n);
-  const std::size_t chunks = (n + kParticleChunk - 1) / kParticleChunk;
   const ImageBox b = box.image();
-  const bool disks = f.disks;
 #pragma omp parallel num_threads(f.threads)
   {
-#pragma omp for schedule(static)
-    for (std::size_t q = 0; q < chunks; ++q) {
-      const std::size_t i0 = chunk_at(q, chunks) * kParticleChunk,
-                        m = std::min(kParticleChunk, n - i0);
-      disks ? prepare_disks(i0, m, p, f) : prepare_rods(i0, m, p, f);
-    }
-    // The pairs between blocks (~1% of them at kBlockParticles) on whichever thread comes
-    // first; the blocks by the static schedule of phase 1's chunks, so that each thread sums
-    // the particles it has just packed (a line written by the other core costs ~0.2 us here).
-#pragma omp single nowait
-    run_task(s.blocks, p, b, f);
+    // the blocks (packing, zeroing, own pairs), then the pairs between blocks, which read
+    // every block's packed records, on one thread, then the slot sums
 #pragma omp for schedule(static)
     for (std::size_t t = 0; t < s.blocks; ++t) run_task(t, p, b, f);
+#pragma omp single
+    run_task(s.blocks, p, b, f);
 #pragma omp for schedule(static)
     for (std::size_t q = 0; q < s.blocks; ++q) add_slots(q, f);
   }
