@@ -53,7 +53,7 @@ rod_range(std::size_t k0, std::size_t k1, const std::int32_t* I, const std::int3
                                    ot, tally);
 }
 
-// Phase 2, task t: t < blocks is block t's own pairs, t = blocks the pairs between blocks.
+// Task t: t < blocks is block t (phase 1), t = blocks the pairs between blocks (phase 2).
 void run_task(std::size_t t, const Particles& p, ImageBox b, ForceField& f) {
   const BlockSplit& s = f.split;
   const std::size_t n = p.size();
