@@ -37,7 +37,9 @@ void check_split(const NeighborList& nl, std::size_t n, std::size_t block) {
   std::vector<int> seen(n, 0);
   for (std::size_t b = 0; b < s.blocks; ++b)
     for (std::int32_t q = s.chunk_start[b]; q < s.chunk_start[b + 1]; ++q) {
-      if (q > s.chunk_start[b]) EXPECT_LT(s.chunk_list[q - 1], s.chunk_list[q]);
+      if (q > s.chunk_start[b]) {
+        EXPECT_LT(s.chunk_list[q - 1], s.chunk_list[q]);
+      }
       const std::size_t c = static_cast<std::size_t>(s.chunk_list[q]);
       for (std::size_t i = c * kParticleChunk; i < std::min(n, (c + 1) * kParticleChunk); ++i) {
         ++seen[i];
@@ -79,7 +81,9 @@ void check_split(const NeighborList& nl, std::size_t n, std::size_t block) {
     for (std::int32_t q = s.boundary_start[b]; q < s.boundary_start[b + 1]; ++q) {
       EXPECT_EQ(blk[static_cast<std::size_t>(s.boundary[q])], b);
       EXPECT_TRUE(boundary.count(s.boundary[q]));
-      if (q > s.boundary_start[b]) EXPECT_LT(s.boundary[q - 1], s.boundary[q]);
+      if (q > s.boundary_start[b]) {
+        EXPECT_LT(s.boundary[q - 1], s.boundary[q]);
+      }
     }
 }
 

@@ -151,12 +151,14 @@ TEST(ForcePaths, CrossedSpinesAreReportedByBoth) {
 
 // The evaluation by blocks reports crossed spines (rods) or coincident centres (disks) inside a
 // block and between blocks: 1024 particles on a square lattice of spacing 4 (no contacts), then
-// particle 1 moved onto particle 0 (both in block 0) and, second case, particle 300 onto
-// particle 2 (chunks 1 and 0: blocks 2 and 0 with blocks of 256). Counted once each, on any
-// thread count; the first reported in task order (block 0's own pairs come first).
+// particle 1 moved onto particle 0 (both in block 0); second case, also particle 300 onto
+// particle 2 (chunks 1 and 0: blocks 2 and 0 with blocks of 256); third case, that pair alone.
+// Counted once each, on any thread count; the first reported in task order (block 0's own
+// pairs come first), by particle index (the pairs between blocks run on boundary slots).
 TEST(ForcePaths, CrossedSpinesAreReportedByBlocks) {
   for (double alpha : {0.0, 2.0}) {
-    for (bool between : {false, true}) {
+    for (int variant : {0, 1, 2}) { // 0: inside block 0; 1: and between blocks; 2: between only
+      const bool between = variant > 0;
       Particles p = make_bidisperse(1024, alpha, 1.0);
       for (std::size_t i = 0; i < 1024; ++i) {
         p.x[i] = 2.0 + 4.0 * static_cast<double>(i % 32);
@@ -164,7 +166,7 @@ TEST(ForcePaths, CrossedSpinesAreReportedByBlocks) {
         p.theta[i] = 0.1 * static_cast<double>(i % 7);
       }
       const Box box = Box::square(128.0);
-      p.x[1] = p.x[0], p.y[1] = p.y[0], p.theta[1] = p.theta[0] + 1.2;
+      if (variant < 2) p.x[1] = p.x[0], p.y[1] = p.y[0], p.theta[1] = p.theta[0] + 1.2;
       if (between) p.x[300] = p.x[2], p.y[300] = p.y[2], p.theta[300] = p.theta[2] + 1.2;
       NeighborList nl(0.3);
       nl.build(p, box, 0.0);
@@ -177,9 +179,10 @@ TEST(ForcePaths, CrossedSpinesAreReportedByBlocks) {
         ForceTotals tot;
         compute_forces(p, box, nl, f, tot, false);
         EXPECT_EQ(f.split.blocks, 4u);
-        EXPECT_EQ(tot.crossed, between ? 2 : 1) << "alpha " << alpha << ", " << threads;
-        EXPECT_EQ(tot.crossed_i, 0);
-        EXPECT_EQ(tot.crossed_j, 1);
+        EXPECT_EQ(tot.crossed, variant == 1 ? 2 : 1) << "alpha " << alpha << ", " << threads;
+        // by particle index, also when found among the boundary particles' slots
+        EXPECT_EQ(tot.crossed_i, variant == 2 ? 2 : 0);
+        EXPECT_EQ(tot.crossed_j, variant == 2 ? 300 : 1);
         if (between) {
           ASSERT_EQ(f.split.x_first.size(), 1u); // the only pair between blocks
           EXPECT_EQ(f.split.x_first[0], 2);
