@@ -67,17 +67,19 @@ void split_pairs(const NeighborList& nl, std::size_t n, std::size_t block_partic
           }
     s.own_start[b + 1] = static_cast<std::int32_t>(s.own_first.size());
   }
-  // boundary particles, those with a pair to another block: marked 0, then given slot + 1
+  // boundary particles, those with a pair to another block (marked -2), get their slots block
+  // by block, in increasing index within a block
   for (std::size_t k = 0; k < np; ++k)
-    if (blk[first[k]] != blk[nbr[k]]) s.slot_of[first[k]] = s.slot_of[nbr[k]] = 0;
+    if (blk[first[k]] != blk[nbr[k]]) s.slot_of[first[k]] = s.slot_of[nbr[k]] = -2;
   for (std::size_t b = 0; b < nb; ++b) {
-    s.chunks_of(b, chunks);
-    for (std::size_t c : chunks)
+    for (std::int32_t q = s.chunk_start[b]; q < s.chunk_start[b + 1]; ++q) {
+      const auto c = static_cast<std::size_t>(s.chunk_list[q]);
       for (std::size_t i = c * kParticleChunk; i < std::min(n, (c + 1) * kParticleChunk); ++i)
-        if (s.slot_of[i] == 0) {
-          s.slot_of[i] = static_cast<std::int32_t>(s.boundary.size()) + 1; // 1-based for now
+        if (s.slot_of[i] == -2) {
+          s.slot_of[i] = static_cast<std::int32_t>(s.boundary.size());
           s.boundary.push_back(static_cast<std::int32_t>(i));
         }
+    }
     s.boundary_start[b + 1] = static_cast<std::int32_t>(s.boundary.size());
   }
   s.x_first.clear(), s.x_nbr.clear(), s.x_sfirst.clear(), s.x_snbr.clear();
@@ -86,8 +88,8 @@ void split_pairs(const NeighborList& nl, std::size_t n, std::size_t block_partic
     if (blk[i] == blk[j]) continue;
     s.x_first.push_back(i);
     s.x_nbr.push_back(j);
-    s.x_sfirst.push_back(s.slot_of[i] - 1);
-    s.x_snbr.push_back(s.slot_of[j] - 1);
+    s.x_sfirst.push_back(s.slot_of[i]);
+    s.x_snbr.push_back(s.slot_of[j]);
   }
 }
 
