@@ -14,6 +14,8 @@
 //    species below kRowOrderMin, along rows above (order_by_rows; System renumbers every 4th
 //    rebuild, reorder.hpp), so the benchmark pays the memory traffic a real run pays.
 //    --order shuffled measures the scrambled numbering (docs/performance.md).
+// Beside each two-thread row: two independent one-thread runs side by side (side_by_side), the
+// speed-up this machine gives perfectly parallel work with the same code.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -24,6 +26,7 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
+#include <thread>
 #include <unistd.h>
 #include <vector>
 
@@ -180,6 +183,19 @@ Result measure(const Config& c, int threads, int repeats, double min_seconds) {
           static_cast<std::int64_t>(rebuilds)};
 }
 
+// What this machine allows two threads: two independent one-thread runs of the same system at
+// the same time, each in its own std::thread (no sharing, no synchronisation), their steps per
+// second summed. The ratio of that sum to one run alone is the two-thread speed-up of perfectly
+// parallel work with this code - the ceiling of any split of one run. Below 2 it measures the
+// machine: the two vCPUs' unequal throughput, shared L3 and memory bandwidth.
+double side_by_side(const Config& c, int repeats, double min_seconds) {
+  double rate[2] = {0.0, 0.0};
+  std::thread other([&] { rate[1] = measure(c, 1, repeats, min_seconds).steps_per_s; });
+  rate[0] = measure(c, 1, repeats, min_seconds).steps_per_s;
+  other.join();
+  return rate[0] + rate[1];
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
@@ -231,7 +247,8 @@ int main(int argc, char** argv) {
     }
   nlohmann::json out = nlohmann::json::array();
   std::printf("| system | N | threads | rate | Heun steps/s | ns per particle-step | speed-up "
-              "| pairs/particle | steps/rebuild |\n|---|---|---|---|---|---|---|---|---|\n");
+              "| two runs side by side | pairs/particle | steps/rebuild |\n"
+              "|---|---|---|---|---|---|---|---|---|---|\n");
   double serial = 0.0;
   for (const Row& r : rows) {
     // --shape / --N: one family of rows only (A/B of one size, profiles)
@@ -244,12 +261,16 @@ int main(int argc, char** argv) {
       while (1024L * k * k < r.N) ++k;
       from = tiled(from, k, cache, fmt::format("{}-N1024", r.shape->name), *r.shape, order);
     }
-    const Result m = measure(config_for(*r.shape, r.N, r.rate, from), r.threads, repeats, min_s);
+    const Config c = config_for(*r.shape, r.N, r.rate, from);
+    const Result m = measure(c, r.threads, repeats, min_s);
     if (r.threads == 1) serial = m.steps_per_s;
-    std::printf("| %s (alpha %g, phi %g) | %ld | %d | %g | %.0f | %.1f | %s | %.2f | %s |\n",
+    // the ceiling beside each two-thread row, measured right after it
+    const double pair = r.threads == 2 ? side_by_side(c, repeats, min_s) : 0.0;
+    std::printf("| %s (alpha %g, phi %g) | %ld | %d | %g | %.0f | %.1f | %s | %s | %.2f | %s |\n",
                 r.shape->name, r.shape->alpha, r.shape->phi, r.N, r.threads, r.rate, m.steps_per_s,
                 m.ns_per_particle_step,
                 r.threads == 1 ? "1" : fmt::format("{:.2f}", m.steps_per_s / serial).c_str(),
+                r.threads == 2 ? fmt::format("{:.2f}", pair / serial).c_str() : "",
                 m.pairs_per_particle, m.rebuild_text().c_str());
     std::fflush(stdout);
     out.push_back({{"system", r.shape->name},
@@ -266,6 +287,8 @@ int main(int argc, char** argv) {
                    {"steps_timed", m.steps_timed},
                    {"rebuilds_timed", m.rebuilds},
                    {"bytes_per_particle", m.bytes_per_particle},
+                   {"side_by_side_steps_per_second",
+                    r.threads == 2 ? nlohmann::json(pair) : nlohmann::json(nullptr)},
                    {"repeats", repeats}});
   }
   std::ofstream(json_out) << out.dump(1) << "\n";

@@ -1,4 +1,5 @@
 #include "shearjam/forces.hpp"
+#include "shearjam/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -206,6 +207,16 @@ void compute_forces(const Particles& p, const Box& box, const NeighborList& nl, 
   }
   if (f.pack.size() != p.size()) f.pack.resize(p.size()); // once per run, not per step
   rod_forces_blocked(p, box, nl, f, tot);
+}
+
+void compute_forces_then(const Particles& p, const Box& box, const NeighborList& nl,
+                         ForceField& f, ForceTotals& tot, const ChunkPass& then) {
+  if (uses_blocks(f, p.size())) {
+    compute_forces_blocks(p, box, nl, f, tot, &then);
+    return;
+  }
+  compute_forces(p, box, nl, f, tot, false);
+  if (tot.crossed == 0) for_chunks(p.size(), f.threads, then);
 }
 
 } // namespace shearjam

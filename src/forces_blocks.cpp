@@ -4,7 +4,9 @@
 //     their sums (from zero) with the serial fused loop (pair_scatter.hpp), so each block is
 //     the one-thread kernel on its share of the list;
 //  2. the pairs between blocks into the compact slot sums, by the same loop;
-//  3. block by block, each boundary particle's slot sum added to its own.
+//  3. block by block, each boundary particle's slot sum added to its own;
+// then, in the same parallel region, the caller's per-particle pass if it gave one
+// (compute_forces_then).
 // No floating-point sum is shared between tasks and every sum has a fixed order, so which
 // thread runs which task changes no bit.
 #include <algorithm>
@@ -53,6 +55,18 @@ rod_range(std::size_t k0, std::size_t k1, const std::int32_t* I, const std::int3
                                    ot, tally);
 }
 
+// fn(i0, i1) on each run of consecutive chunks of block t, particles [i0, i1): a block is two
+// runs (one per half of the index range, chunk_at), so a pass over them streams.
+template <class F> void for_block_runs(const BlockSplit& s, std::size_t t, std::size_t n, F&& fn) {
+  for (std::int32_t q = s.chunk_start[t]; q < s.chunk_start[t + 1];) {
+    std::int32_t r = q + 1;
+    while (r < s.chunk_start[t + 1] && s.chunk_list[r] == s.chunk_list[r - 1] + 1) ++r;
+    fn(static_cast<std::size_t>(s.chunk_list[q]) * kParticleChunk,
+       std::min(n, static_cast<std::size_t>(s.chunk_list[r - 1] + 1) * kParticleChunk));
+    q = r;
+  }
+}
+
 // Task t: t < blocks is block t (phase 1), t = blocks the pairs between blocks (phase 2).
 void run_task(std::size_t t, const Particles& p, ImageBox b, ForceField& f) {
   const BlockSplit& s = f.split;
@@ -71,21 +85,15 @@ void run_task(std::size_t t, const Particles& p, ImageBox b, ForceField& f) {
                       p, f, b, f.cfx.data(), f.cfy.data(), f.ctau.data(), tally);
     return;
   }
-  // the block's packed inputs and zeroed sums, per run of consecutive chunks (a block is two
-  // runs), just before its pairs read them: in this core's L2, not fetched back from L3 or
-  // memory as after one packing pass over every particle (N = 262144: 8-16 MB of records)
-  for (std::int32_t q = s.chunk_start[t]; q < s.chunk_start[t + 1];) {
-    std::int32_t r = q + 1;
-    while (r < s.chunk_start[t + 1] && s.chunk_list[r] == s.chunk_list[r - 1] + 1) ++r;
-    const std::size_t i0 = static_cast<std::size_t>(s.chunk_list[q]) * kParticleChunk,
-                      i1 = std::min(n, static_cast<std::size_t>(s.chunk_list[r - 1] + 1) *
-                                           kParticleChunk);
+  // the block's packed inputs and zeroed sums, per run of consecutive chunks, just before its
+  // pairs read them: in this core's L2, not fetched back from L3 or memory as after one packing
+  // pass over every particle (N = 262144: 8-16 MB of records)
+  for_block_runs(s, t, n, [&](std::size_t i0, std::size_t i1) {
     f.disks ? prepare_disks(i0, i1 - i0, p, f) : prepare_rods(i0, i1 - i0, p, f);
     std::fill(f.fx.begin() + i0, f.fx.begin() + i1, 0.0);
     std::fill(f.fy.begin() + i0, f.fy.begin() + i1, 0.0);
     std::fill(f.tau.begin() + i0, f.tau.begin() + i1, 0.0);
-    q = r;
-  }
+  });
   const auto k0 = static_cast<std::size_t>(s.own_start[t]),
              k1 = static_cast<std::size_t>(s.own_start[t + 1]);
   if (f.disks)
@@ -107,6 +115,12 @@ void add_slots(std::size_t b, ForceField& f) {
   }
 }
 
+bool no_crossing(const std::vector<ForceTotals>& tally) {
+  for (const ForceTotals& t : tally)
+    if (t.crossed > 0) return false;
+  return true;
+}
+
 } // namespace
 
 bool uses_blocks(const ForceField& f, std::size_t n) {
@@ -114,7 +128,7 @@ bool uses_blocks(const ForceField& f, std::size_t n) {
 }
 
 void compute_forces_blocks(const Particles& p, const Box& box, const NeighborList& nl,
-                           ForceField& f, ForceTotals& tot) {
+                           ForceField& f, ForceTotals& tot, const ChunkPass* then) {
   tot = ForceTotals{};
   const std::size_t n = p.size();
   f.disks = all_disks(p);
@@ -138,8 +152,26 @@ void compute_forces_blocks(const Particles& p, const Box& box, const NeighborLis
     for (std::size_t t = 0; t < s.blocks; ++t) run_task(t, p, b, f);
 #pragma omp single
     run_task(s.blocks, p, b, f);
+    // With a pass, no barrier after the slot sums: block q's sums and its particles' pass run
+    // on the same thread, as OpenMP assigns the iterations of two static loops of the same
+    // count in one region to the same threads (OpenMP 5.2, 11.5.3).
+    if (then) {
+#pragma omp for schedule(static) nowait
+      for (std::size_t q = 0; q < s.blocks; ++q) add_slots(q, f);
+    } else {
 #pragma omp for schedule(static)
-    for (std::size_t q = 0; q < s.blocks; ++q) add_slots(q, f);
+      for (std::size_t q = 0; q < s.blocks; ++q) add_slots(q, f);
+    }
+    // the caller's per-particle pass, once the block's forces are final and only if no spines
+    // crossed (the tallies are final after the single's barrier, every thread sees the same
+    // ones and takes the same branch): block by block in the blocks' schedule, so each core
+    // reads the forces it wrote, over each block's runs of chunks, so the pass streams (chunk
+    // by chunk, alternating between the halves, it was 6% slower on one thread: disks,
+    // N = 16384)
+    if (then && no_crossing(f.tally)) {
+#pragma omp for schedule(static)
+      for (std::size_t t = 0; t < s.blocks; ++t) for_block_runs(s, t, n, *then);
+    }
   }
   // blow-ups: counted over every task; the first one in task order (blocks, then between)
   for (const ForceTotals& t : f.tally) {

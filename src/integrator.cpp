@@ -1,5 +1,6 @@
 #include "shearjam/integrator.hpp"
 
+#include <atomic>
 #include <cmath>
 #include <fmt/format.h>
 #include <limits>
@@ -74,18 +75,25 @@ SHEARJAM_MULTIVERSION void velocities_disks(const Particles& p, const Mobility& 
   }
 }
 
+// overdamped_velocities of particles [b, e).
+void velocities_chunk(const Particles& p, const Mobility& m, const ForceField& f, double rate,
+                      double pure_rate, std::size_t b, std::size_t e, double* vx, double* vy,
+                      double* w) {
+  if (pure_rate != 0.0)
+    velocities_range<true>(p, m, f, pure_rate, b, e, vx, vy, w);
+  else if (f.disks)
+    velocities_disks(p, m, f, rate, b, e, vx, vy, w);
+  else
+    velocities_range<false>(p, m, f, rate, b, e, vx, vy, w);
+}
+
 } // namespace
 
 void overdamped_velocities(const Particles& p, const Mobility& m, const ForceField& f,
                            double rate, double* vx, double* vy, double* w, int threads,
                            double pure_rate) {
   for_chunks(p.size(), threads, [&](std::size_t b, std::size_t e) {
-    if (pure_rate != 0.0)
-      velocities_range<true>(p, m, f, pure_rate, b, e, vx, vy, w);
-    else if (f.disks)
-      velocities_disks(p, m, f, rate, b, e, vx, vy, w);
-    else
-      velocities_range<false>(p, m, f, rate, b, e, vx, vy, w);
+    velocities_chunk(p, m, f, rate, pure_rate, b, e, vx, vy, w);
   });
 }
 
@@ -121,13 +129,19 @@ void Heun::begin(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sampl
   const double g = box_strain_at(n);
   box.gamma = lees_edwards_offset(g);
   nl.update(p, box, g);
-  // (compression: the totals always, for the caller's pressure threshold)
-  compute_forces(p, box, nl, f_, tot_, sample != nullptr || !samples_,
-                 sample && sampler ? sampler->records() : nullptr);
-  check_crossed(n);
   // Under compression and pure shear, in box units the host's affine motion drops out: the
   // velocities are the non-affine ones (pure shear still turns the rods).
   const double rate = shear_ ? rate_at(n) : 0.0;
+  // (compression: the totals always, for the caller's pressure threshold)
+  if (sample == nullptr && samples_) { // forces only, the velocities in the same threads
+    compute_forces_then(p, box, nl, f_, tot_, [&](std::size_t b, std::size_t e) {
+      velocities_chunk(p, mob_, f_, rate, pure_rate_, b, e, vx1_.data(), vy1_.data(), w1_.data());
+    });
+    check_crossed(n);
+    return;
+  }
+  compute_forces(p, box, nl, f_, tot_, true, sample && sampler ? sampler->records() : nullptr);
+  check_crossed(n);
   overdamped_velocities(p, mob_, f_, rate, vx1_.data(), vy1_.data(), w1_.data(), threads_,
                         pure_rate_);
   if (!sample) return;
@@ -198,7 +212,6 @@ SHEARJAM_MULTIVERSION std::size_t count_outside(std::size_t n, double Lx, double
 void Heun::wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g) {
   const std::size_t np = p.size();
   const double Lx = box.Lx, Ly = box.Ly;
-  if (count_outside(np, Lx, Ly, p.x.data(), p.y.data()) == 0) return;
   for (std::size_t i = 0; i < np; ++i) {
     double x = p.x[i], y = p.y[i];
     if (y < 0.0 || y >= Ly || x < 0.0 || x >= Lx) {
@@ -227,23 +240,26 @@ void Heun::finish(Particles& p, Box& box, NeighborList& nl, std::int64_t n) {
   const double g1 = box_strain_at(n + 1);
   box.gamma = lees_edwards_offset(g1);
   nl.update(p, box, g1);
-  compute_forces(p, box, nl, f_, tot_, false);
+  // The second evaluation, and in the same threads, chunk by chunk as soon as the forces are
+  // final: the velocities, the corrector, and the counts of non-finite results and of particles
+  // that left the primary cell (exact integer counts, in any order).
+  const double rate2 = shear_ ? rate_at(n + 1) : 0.0, h = 0.5 * dt_;
+  std::atomic<std::int64_t> nonfinite{0}, outside{0};
+  compute_forces_then(p, box, nl, f_, tot_, [&](std::size_t b, std::size_t e) {
+    velocities_chunk(p, mob_, f_, rate2, pure_rate_, b, e, vx2_.data(), vy2_.data(), w2_.data());
+    const std::size_t m = e - b;
+    std::size_t bad = correct_scaled(m, h, lx, p.x.data() + b, x0_.data() + b, vx1_.data() + b,
+                                     vx2_.data() + b);
+    bad += correct_scaled(m, h, ly, p.y.data() + b, y0_.data() + b, vy1_.data() + b,
+                          vy2_.data() + b);
+    bad += correct_scaled(m, h, 1.0, p.theta.data() + b, th0_.data() + b, w1_.data() + b,
+                          w2_.data() + b);
+    const std::size_t out = count_outside(m, box.Lx, box.Ly, p.x.data() + b, p.y.data() + b);
+    if (bad > 0) nonfinite.fetch_add(static_cast<std::int64_t>(bad), std::memory_order_relaxed);
+    if (out > 0) outside.fetch_add(static_cast<std::int64_t>(out), std::memory_order_relaxed);
+  });
   check_crossed(n);
-  overdamped_velocities(p, mob_, f_, shear_ ? rate_at(n + 1) : 0.0, vx2_.data(), vy2_.data(),
-                        w2_.data(), threads_, pure_rate_);
-  const double h = 0.5 * dt_;
-  const std::int64_t nonfinite =
-      count_chunks(np, threads_, [&](std::size_t b, std::size_t e) {
-        const std::size_t m = e - b;
-        std::size_t bad = correct_scaled(m, h, lx, p.x.data() + b, x0_.data() + b,
-                                         vx1_.data() + b, vx2_.data() + b);
-        bad += correct_scaled(m, h, ly, p.y.data() + b, y0_.data() + b, vy1_.data() + b,
-                              vy2_.data() + b);
-        bad += correct_scaled(m, h, 1.0, p.theta.data() + b, th0_.data() + b, w1_.data() + b,
-                              w2_.data() + b);
-        return static_cast<std::int64_t>(bad);
-      });
-  wrap_outside(p, box, nl, g1); // the (rare) particles that left the primary cell
+  if (outside.load() > 0) wrap_outside(p, box, nl, g1); // the (rare) particles that left the cell
   if (nonfinite > 0)
     throw BlowUp(fmt::format("non-finite position or angle after step {}, strain {:.6f}", n,
                              strain_at(n + 1)),

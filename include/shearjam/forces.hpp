@@ -9,6 +9,7 @@
 #include "shearjam/box.hpp"
 #include "shearjam/geometry.hpp"
 #include "shearjam/neighbor_list.hpp"
+#include "shearjam/parallel.hpp"
 #include "shearjam/particles.hpp"
 
 namespace shearjam {
@@ -70,7 +71,7 @@ struct ContactRecord {
 // threads (forces_blocks.cpp); compute_forces calls it when uses_blocks(f, n). Same bits for
 // every thread count; they differ from the serial loop's by the order of the sums only.
 void compute_forces_blocks(const Particles& p, const Box& box, const NeighborList& nl,
-                           ForceField& f, ForceTotals& tot);
+                           ForceField& f, ForceTotals& tot, const ChunkPass* then = nullptr);
 bool uses_blocks(const ForceField& f, std::size_t n);
 
 // Whether every particle is a disk (alpha = 0): a vectorised count over p.a.
@@ -85,5 +86,15 @@ void spine_directions(const Particles& p, ForceField& f);
 void compute_forces(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
                     ForceTotals& tot, bool want_totals = true,
                     std::vector<ContactRecord>* contacts = nullptr);
+
+// The forces-only evaluation (compute_forces with want_totals = false), then `then` over every
+// particle, in runs of whole chunks, once every force is final - unless spines crossed
+// (tot.crossed > 0: the caller reports it and `then` is not called). By blocks, the pass runs
+// inside the evaluation's own parallel region, block by block in the blocks' schedule (each
+// core reads the forces its blocks wrote): one fork, join and wait per evaluation fewer.
+// Otherwise it is for_chunks after the evaluation. `then` must be element-wise (the same bits
+// for any split into runs).
+void compute_forces_then(const Particles& p, const Box& box, const NeighborList& nl,
+                         ForceField& f, ForceTotals& tot, const ChunkPass& then);
 
 } // namespace shearjam

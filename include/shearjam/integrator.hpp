@@ -113,6 +113,7 @@ public:
 
 private:
   void check_crossed(std::int64_t n) const;
+  // Wraps the particles outside the primary cell into it (the corrector counts them).
   void wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g);
 
   double dt_;

@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cstddef>
 #include <cstdint>
+#include <type_traits>
 
 namespace shearjam {
 
@@ -31,6 +32,25 @@ inline std::size_t chunk_at(std::size_t q, std::size_t nc) {
   const std::size_t h = (nc + 1) / 2;
   return q % 2 == 0 ? q / 2 : h + q / 2;
 }
+
+// A per-particle pass fn(begin, end) over particles [begin, end), by reference: a non-owning
+// view of a callable (C++26's std::function_ref, reduced), so that handing a pass to the force
+// evaluation (compute_forces_then) allocates nothing. The callable must outlive the view.
+class ChunkPass {
+public:
+  template <class F>
+    requires(!std::is_same_v<std::remove_cvref_t<F>, ChunkPass>)
+  ChunkPass(F&& fn) // NOLINT: implicit, like std::function_ref
+      : obj_(const_cast<void*>(static_cast<const void*>(&fn))),
+        call_([](void* o, std::size_t b, std::size_t e) {
+          (*static_cast<std::remove_reference_t<F>*>(o))(b, e);
+        }) {}
+  void operator()(std::size_t b, std::size_t e) const { call_(obj_, b, e); }
+
+private:
+  void* obj_;
+  void (*call_)(void*, std::size_t, std::size_t);
+};
 
 // Calls fn(begin, end) on the chunks of [0, n) of kParticleChunk elements, on `threads`
 // threads (one call over the whole range when threads <= 1 or n < kParallelMin).

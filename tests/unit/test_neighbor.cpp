@@ -4,6 +4,11 @@
 // largest entry, at many steps of dense sheared runs that cross the Lees-Edwards reset.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <atomic>
+#include <cstring>
+#include <string>
+
 #include "reference.hpp"
 #include "step_vs_reference.hpp"
 #include "shearjam/compression.hpp"
@@ -191,6 +196,67 @@ TEST(ForcePaths, CrossedSpinesAreReportedByBlocks) {
       }
     }
   }
+}
+
+// compute_forces_then hands every particle to the pass exactly once, after every force is final
+// (the pass sees the forces compute_forces gives, bit for bit), on the serial path and by blocks
+// on 1, 2 and 3 threads; when spines crossed it does not call the pass at all.
+TEST(ForcePaths, PassAfterForcesSeesFinalForcesOnce) {
+  for (double alpha : {0.0, 4.0}) {
+    System s = testing_support::sheared(1024, alpha, alpha == 0.0 ? 0.84 : 0.90, 1e-3, 200, 0.1);
+    const Particles& p = s.particles;
+    const std::size_t n = p.size();
+    for (bool blocks : {false, true})
+      for (int threads : {1, 2, 3}) {
+        ForceField ref, f;
+        for (ForceField* g : {&ref, &f}) {
+          g->resize(n);
+          g->threads = threads;
+          if (blocks) g->parallel_min = 0, g->block_particles = 256;
+        }
+        ForceTotals tot_ref, tot;
+        compute_forces(p, s.box, s.nlist, ref, tot_ref, false);
+        ASSERT_TRUE(std::any_of(ref.fx.begin(), ref.fx.end(), [](double v) { return v != 0.0; }));
+        std::vector<int> seen(n, 0);
+        std::vector<double> fx(n), fy(n), tau(n);
+        compute_forces_then(p, s.box, s.nlist, f, tot, [&](std::size_t b, std::size_t e) {
+          for (std::size_t i = b; i < e; ++i) {
+            ++seen[i];
+            fx[i] = f.fx[i], fy[i] = f.fy[i], tau[i] = f.tau[i];
+          }
+        });
+        const std::string where = "alpha " + std::to_string(alpha) + (blocks ? ", blocks" : "") +
+                                  ", threads " + std::to_string(threads);
+        EXPECT_EQ(uses_blocks(f, n), blocks) << where;
+        EXPECT_TRUE(std::all_of(seen.begin(), seen.end(), [](int c) { return c == 1; })) << where;
+        EXPECT_EQ(std::memcmp(fx.data(), ref.fx.data(), n * sizeof(double)), 0) << where;
+        EXPECT_EQ(std::memcmp(fy.data(), ref.fy.data(), n * sizeof(double)), 0) << where;
+        EXPECT_EQ(std::memcmp(tau.data(), ref.tau.data(), n * sizeof(double)), 0) << where;
+        EXPECT_EQ(tot.crossed, 0);
+      }
+  }
+  // crossed spines (particle 1 onto particle 0): reported, and the pass never runs
+  Particles p = make_bidisperse(1024, 2.0, 1.0);
+  for (std::size_t i = 0; i < 1024; ++i) {
+    p.x[i] = 2.0 + 4.0 * static_cast<double>(i % 32);
+    p.y[i] = 2.0 + 4.0 * static_cast<double>(i / 32);
+  }
+  p.x[1] = p.x[0], p.y[1] = p.y[0], p.theta[1] = p.theta[0] + 1.2;
+  const Box box = Box::square(128.0);
+  NeighborList nl(0.3);
+  nl.build(p, box, 0.0);
+  for (bool blocks : {false, true})
+    for (int threads : {1, 2}) {
+      ForceField f;
+      f.resize(1024);
+      f.threads = threads;
+      if (blocks) f.parallel_min = 0, f.block_particles = 256;
+      ForceTotals tot;
+      std::atomic<int> calls{0};
+      compute_forces_then(p, box, nl, f, tot, [&](std::size_t, std::size_t) { ++calls; });
+      EXPECT_EQ(tot.crossed, 1);
+      EXPECT_EQ(calls.load(), 0) << (blocks ? "blocks, " : "") << threads << " threads";
+    }
 }
 
 // The neighbour list under isotropic compression (the box shrinking every step, validity by
