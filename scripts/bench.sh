@@ -2,8 +2,10 @@
 # The benchmark: whole runs of shearjam (N x alpha x threads x rate, from pre-sheared states,
 # medians of 3) and LAMMPS on the same disk system, in one invocation. Prints the markdown
 # table the README shows and writes it, with the JSON of every measurement, to OUT_DIR.
-#   scripts/bench.sh [BUILD_DIR] [OUT_DIR]      (make bench; about 10 minutes)
-# Run it on a quiet machine: other processes on the cores change every number.
+#   scripts/bench.sh [BUILD_DIR] [OUT_DIR]      (make bench; about 12 minutes)
+# Run it on a quiet machine: other processes on the cores change every number. Beside each
+# two-thread row: two independent one-thread runs side by side (what the machine gives
+# perfectly parallel work). LAMMPS: the Debian package lammps (apt-get install lammps).
 set -euo pipefail
 src="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$(cd "${1:-$src/build}" && pwd)"
