@@ -169,7 +169,7 @@ void compute_forces_blocks(const Particles& p, const Box& box, const NeighborLis
     // by chunk, alternating between the halves, it was 6% slower on one thread: disks,
     // N = 16384)
     if (then && no_crossing(f.tally)) {
-#pragma omp for schedule(static)
+#pragma omp for schedule(static) nowait // the region's end waits
       for (std::size_t t = 0; t < s.blocks; ++t) for_block_runs(s, t, n, *then);
     }
   }

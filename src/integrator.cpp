@@ -230,16 +230,21 @@ void Heun::finish(Particles& p, Box& box, NeighborList& nl, std::int64_t n) {
   Box b1 = box;
   if (!shear_) set_box_sides(b1, n + 1);
   const double lx = shear_ ? 1.0 : b1.Lx / box.Lx, ly = shear_ ? 1.0 : b1.Ly / box.Ly;
-  for_chunks(np, threads_, [&](std::size_t b, std::size_t e) {
+  const double g1 = box_strain_at(n + 1);
+  b1.gamma = lees_edwards_offset(g1);
+  // The predictor, and in the same pass the list's validity test at the predicted state (what
+  // nl.update(p, b1, g1) would count in a region of its own)
+  const NeighborList::MoveTest test = nl.move_test(p, b1, g1);
+  const std::int64_t moved = count_chunks(np, threads_, [&](std::size_t b, std::size_t e) {
     predict_scaled(e - b, dt_, lx, p.x.data() + b, x0_.data() + b, vx1_.data() + b);
     predict_scaled(e - b, dt_, ly, p.y.data() + b, y0_.data() + b, vy1_.data() + b);
     predict_scaled(e - b, dt_, 1.0, p.theta.data() + b, th0_.data() + b, w1_.data() + b);
+    return test.ok ? nl.count_moved(test, p, b, e) : std::int64_t{0};
   });
   box.Lx = b1.Lx;
   box.Ly = b1.Ly;
-  const double g1 = box_strain_at(n + 1);
-  box.gamma = lees_edwards_offset(g1);
-  nl.update(p, box, g1);
+  box.gamma = b1.gamma;
+  nl.update_counted(p, box, g1, test, moved);
   // The second evaluation, and in the same threads, chunk by chunk as soon as the forces are
   // final: the velocities, the corrector, and the counts of non-finite results and of particles
   // that left the primary cell (exact integer counts, in any order).

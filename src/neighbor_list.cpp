@@ -27,11 +27,11 @@ namespace {
 // since the build, lx = ly = 1): eps_i = |r_i - r_ref,i - dg y_ref,i x| + a_i (|dtheta_i| + |dg|);
 // box scaled by (lx, ly), dg = 0: eps_i = |r_i - Lambda r_ref,i| + a_i |dtheta_i| (the factors
 // 1 and the zero change no bit of the sheared case).
-SHEARJAM_MULTIVERSION std::int64_t count_moved(std::size_t b, std::size_t e, double lx, double ly,
-                                               double dg, double thresh, const Particles& p,
-                                               const double* __restrict xr,
-                                               const double* __restrict yr,
-                                               const double* __restrict thr) {
+SHEARJAM_MULTIVERSION std::int64_t count_over(std::size_t b, std::size_t e, double lx, double ly,
+                                              double dg, double thresh, const Particles& p,
+                                              const double* __restrict xr,
+                                              const double* __restrict yr,
+                                              const double* __restrict thr) {
   const double adg = std::abs(dg);
   const double *__restrict x = p.x.data(), *__restrict y = p.y.data(),
                *__restrict th = p.theta.data(), *__restrict a = p.a.data();
@@ -47,27 +47,50 @@ SHEARJAM_MULTIVERSION std::int64_t count_moved(std::size_t b, std::size_t e, dou
 
 } // namespace
 
-bool NeighborList::valid(const Particles& p, double gamma_total) const {
+NeighborList::MoveTest NeighborList::sheared_test(double gamma_total) const {
   const double dg = gamma_total - gamma_ref_;
   // Valid when 2 max_i eps_i + |dgamma| (dmax + skin) < skin, i.e. every eps_i below the
   // threshold.
   const double thresh = 0.5 * (skin_ - std::abs(dg) * (dmax_ + skin_));
-  if (!(thresh > 0.0)) return false;
-  return count_chunks(p.size(), threads_, [&](std::size_t b, std::size_t e) {
-           return count_moved(b, e, 1.0, 1.0, dg, thresh, p, xr_.data(), yr_.data(), thr_.data());
-         }) == 0;
+  return {thresh > 0.0, 1.0, 1.0, dg, thresh};
 }
 
-bool NeighborList::valid_scaled(const Particles& p, const Box& box) const {
+NeighborList::MoveTest NeighborList::scaled_test(const Particles& p, const Box& box) const {
   const double lx = box.Lx / Lx_ref_, ly = box.Ly / Ly_ref_;
   const double shrink = lx == ly ? std::max(0.0, 1.0 - lx)
                                  : std::max(std::abs(lx - 1.0), std::abs(ly - 1.0));
   if (!(range_ > 0.0)) range_ = list_range(p); // constant for the particles: once per build
   // Valid when shrink range / lambda_min + 2 max_i eps_i < skin, i.e. every eps_i below:
   const double thresh = 0.5 * (skin_ - shrink * range_ / std::min(lx, ly));
-  if (!(thresh > 0.0)) return false;
+  return {thresh > 0.0, lx, ly, 0.0, thresh};
+}
+
+NeighborList::MoveTest NeighborList::move_test(const Particles& p, const Box& box,
+                                               double gamma_total) const {
+  if (!built_) return {false, 1.0, 1.0, 0.0, 0.0}; // nothing to count against: rebuild
+  return box.Lx == Lx_ref_ && box.Ly == Ly_ref_ ? sheared_test(gamma_total)
+                                                : scaled_test(p, box);
+}
+
+std::int64_t NeighborList::count_moved(const MoveTest& t, const Particles& p, std::size_t b,
+                                       std::size_t e) const {
+  return count_over(b, e, t.lx, t.ly, t.dg, t.thresh, p, xr_.data(), yr_.data(),
+                               thr_.data());
+}
+
+bool NeighborList::valid(const Particles& p, double gamma_total) const {
+  const MoveTest t = sheared_test(gamma_total);
+  if (!t.ok) return false;
   return count_chunks(p.size(), threads_, [&](std::size_t b, std::size_t e) {
-           return count_moved(b, e, lx, ly, 0.0, thresh, p, xr_.data(), yr_.data(), thr_.data());
+           return count_moved(t, p, b, e);
+         }) == 0;
+}
+
+bool NeighborList::valid_scaled(const Particles& p, const Box& box) const {
+  const MoveTest t = scaled_test(p, box);
+  if (!t.ok) return false;
+  return count_chunks(p.size(), threads_, [&](std::size_t b, std::size_t e) {
+           return count_moved(t, p, b, e);
          }) == 0;
 }
 

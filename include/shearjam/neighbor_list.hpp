@@ -55,6 +55,27 @@ public:
     return true;
   }
 
+  // update() in two halves, so that a caller can count inside a pass of its own (Heun's
+  // predictor) instead of in a loop of the list's: move_test gives the test update() applies
+  // for (box, gamma_total) - valid's if the box has the sides of the build, else
+  // valid_scaled's; ok = false when the affine change alone uses up the skin -, count_moved
+  // counts the particles of [b, e) over its threshold, and update_counted rebuilds when the
+  // list was not built, the test is not ok, or any particle was counted. The same decisions
+  // as update(), to the bit.
+  struct MoveTest {
+    bool ok;
+    double lx, ly, dg, thresh;
+  };
+  MoveTest move_test(const Particles& p, const Box& box, double gamma_total) const;
+  std::int64_t count_moved(const MoveTest& t, const Particles& p, std::size_t b,
+                           std::size_t e) const;
+  bool update_counted(const Particles& p, const Box& box, double gamma_total, const MoveTest& t,
+                      std::int64_t moved) {
+    if (built_ && t.ok && moved == 0) return false;
+    build(p, box, gamma_total);
+    return true;
+  }
+
   // CSR half list: neighbours of i are nbr()[start()[i] .. start()[i+1]), all j > i.
   const std::vector<std::int32_t>& start() const { return start_; }
   const std::vector<std::int32_t>& nbr() const { return nbr_; }
@@ -102,6 +123,9 @@ public:
   }
 
 private:
+  MoveTest sheared_test(double gamma_total) const;
+  MoveTest scaled_test(const Particles& p, const Box& box) const;
+
   void fill_first(); // first_ from start_ and nbr_; a new generation_
 
   double skin_;

@@ -259,6 +259,43 @@ TEST(ForcePaths, PassAfterForcesSeesFinalForcesOnce) {
     }
 }
 
+// update() in two halves (move_test, count_moved over chunks, update_counted) takes the same
+// decision as update() at every step: under shear (the strain growing, the offset at the state's)
+// and with the box sides changing (valid_scaled's test), from an unbuilt list, with rebuilds
+// on the way.
+TEST(NeighborList, UpdateInTwoHalvesDecidesAsUpdate) {
+  for (bool scaled : {false, true}) {
+    System s = testing_support::sheared(512, 2.0, 0.80, 1e-3, 100);
+    Particles& p = s.particles;
+    Box box = s.box;
+    NeighborList whole(0.3), halves(0.3);
+    const double g0 = s.strain();
+    std::uint64_t rebuilds = 0;
+    for (int k = 0; k < 60; ++k) {
+      const double g = scaled ? g0 : g0 + 2e-3 * k;
+      if (scaled) box.Lx = box.Ly = s.box.Lx * (1.0 - 2e-4 * k);
+      else box.gamma = lees_edwards_offset(g);
+      for (std::size_t i = 0; i < p.size(); ++i) { // a non-affine drift, growing
+        p.x[i] += 2e-3 * std::sin(0.7 * static_cast<double>(i) + k);
+        p.y[i] += 2e-3 * std::cos(1.3 * static_cast<double>(i) - k);
+        p.theta[i] += 1e-3 * std::sin(static_cast<double>(i));
+      }
+      const bool a = whole.update(p, box, g);
+      const NeighborList::MoveTest t = halves.move_test(p, box, g);
+      std::int64_t moved = 0;
+      for (std::size_t b = 0; b < p.size(); b += 100)
+        moved += t.ok ? halves.count_moved(t, p, b, std::min(p.size(), b + 100)) : 0;
+      const bool b = halves.update_counted(p, box, g, t, moved);
+      EXPECT_EQ(a, b) << (scaled ? "scaled" : "sheared") << ", step " << k;
+      EXPECT_EQ(whole.builds(), halves.builds());
+      EXPECT_EQ(whole.nbr(), halves.nbr());
+      rebuilds += a;
+    }
+    EXPECT_GT(rebuilds, 2u) << (scaled ? "scaled" : "sheared"); // the first build and more
+    EXPECT_LT(rebuilds, 50u);
+  }
+}
+
 // The neighbour list under isotropic compression (the box shrinking every step, validity by
 // NeighborList::valid_scaled): at every 5th of 250 Heun steps compressing phi 0.45 -> 0.74
 // (rate 5e-2, the jam "rate" protocol's flow, fast, so that the affine shrink and not the
