@@ -1,5 +1,4 @@
 #include "shearjam/forces.hpp"
-#include "shearjam/parallel.hpp"
 
 #include <algorithm>
 #include <cmath>

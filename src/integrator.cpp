@@ -245,9 +245,9 @@ void Heun::finish(Particles& p, Box& box, NeighborList& nl, std::int64_t n) {
   box.Ly = b1.Ly;
   box.gamma = b1.gamma;
   nl.update_counted(p, box, g1, test, moved);
-  // The second evaluation, and in the same threads, chunk by chunk as soon as the forces are
-  // final: the velocities, the corrector, and the counts of non-finite results and of particles
-  // that left the primary cell (exact integer counts, in any order).
+  // The second evaluation, and in the same threads, as soon as each block's forces are final:
+  // the velocities, the corrector, and the counts of non-finite results and of particles that
+  // left the primary cell (exact integer counts, in any order).
   const double rate2 = shear_ ? rate_at(n + 1) : 0.0, h = 0.5 * dt_;
   std::atomic<std::int64_t> nonfinite{0}, outside{0};
   compute_forces_then(p, box, nl, f_, tot_, [&](std::size_t b, std::size_t e) {

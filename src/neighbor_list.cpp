@@ -74,24 +74,21 @@ NeighborList::MoveTest NeighborList::move_test(const Particles& p, const Box& bo
 
 std::int64_t NeighborList::count_moved(const MoveTest& t, const Particles& p, std::size_t b,
                                        std::size_t e) const {
-  return count_over(b, e, t.lx, t.ly, t.dg, t.thresh, p, xr_.data(), yr_.data(),
-                               thr_.data());
+  return count_over(b, e, t.lx, t.ly, t.dg, t.thresh, p, xr_.data(), yr_.data(), thr_.data());
+}
+
+bool NeighborList::passes(const MoveTest& t, const Particles& p) const {
+  return t.ok && count_chunks(p.size(), threads_, [&](std::size_t b, std::size_t e) {
+                   return count_moved(t, p, b, e);
+                 }) == 0;
 }
 
 bool NeighborList::valid(const Particles& p, double gamma_total) const {
-  const MoveTest t = sheared_test(gamma_total);
-  if (!t.ok) return false;
-  return count_chunks(p.size(), threads_, [&](std::size_t b, std::size_t e) {
-           return count_moved(t, p, b, e);
-         }) == 0;
+  return passes(sheared_test(gamma_total), p);
 }
 
 bool NeighborList::valid_scaled(const Particles& p, const Box& box) const {
-  const MoveTest t = scaled_test(p, box);
-  if (!t.ok) return false;
-  return count_chunks(p.size(), threads_, [&](std::size_t b, std::size_t e) {
-           return count_moved(t, p, b, e);
-         }) == 0;
+  return passes(scaled_test(p, box), p);
 }
 
 void NeighborList::on_wrap(std::size_t i, double ny, double nx, const Box& box,

@@ -125,6 +125,7 @@ public:
 private:
   MoveTest sheared_test(double gamma_total) const;
   MoveTest scaled_test(const Particles& p, const Box& box) const;
+  bool passes(const MoveTest& t, const Particles& p) const; // t.ok and no particle over it
 
   void fill_first(); // first_ from start_ and nbr_; a new generation_
 
