@@ -6,6 +6,7 @@
 
 #include <filesystem>
 #include <set>
+#include <string_view>
 
 #include "reference.hpp"
 #include "shearjam/checkpoint.hpp"
@@ -161,7 +162,7 @@ TEST(PureShear, DenseRodsAlignWithTheExtensionAxis) {
   const auto& t = observable_table();
   auto row = [&](const char* name) -> const ObservableRow& {
     for (const auto& r : t)
-      if (r.name == name) return r;
+      if (std::string_view(r.name) == name) return r; // the text: literals need not be merged
     throw std::logic_error(name);
   };
   double c = 0, sn = 0, pt[4] = {0, 0, 0, 0};
