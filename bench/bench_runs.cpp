@@ -186,8 +186,9 @@ Result measure(const Config& c, int threads, int repeats, double min_seconds) {
 // What this machine allows two threads: two independent one-thread runs of the same system at
 // the same time, each in its own std::thread (no sharing, no synchronisation), their steps per
 // second summed. The ratio of that sum to one run alone is the two-thread speed-up of perfectly
-// parallel work with this code - the ceiling of any split of one run. Below 2 it measures the
-// machine: the two vCPUs' unequal throughput, shared L3 and memory bandwidth.
+// parallel work with this code: below 2 it measures the machine (the two vCPUs' unequal
+// throughput, the shared L3). A ceiling for one run split in two while one system fits in the
+// shared cache; above that, two runs move twice the memory traffic of one split run.
 double side_by_side(const Config& c, int repeats, double min_seconds) {
   double rate[2] = {0.0, 0.0};
   std::thread other([&] { rate[1] = measure(c, 1, repeats, min_seconds).steps_per_s; });
