@@ -1,15 +1,15 @@
 // Forces-only evaluation of a large system by blocks of particles (block_split.hpp), on any
-// number of threads with the same bits. Three phases, each split into fixed tasks:
-//  1. every block: its particles' spine directions and packed inputs, then its own pairs into
-//     their sums (from zero) with the serial fused loop (pair_scatter.hpp), so each block is
-//     the one-thread kernel on its share of the list;
-//  2. the pairs between blocks into the compact slot sums, by the same loop;
-//  3. block by block, each boundary particle's slot sum added to its own;
-// then, in the same parallel region, the caller's per-particle pass if it gave one
-// (compute_forces_then).
+// number of threads with the same bits. Thread t takes a band of consecutive blocks and runs
+// them in order; after each block it sums the groups of pairs between blocks that block
+// completes (when the group's other block is its own), and then finishes every block whose
+// forces are final: the slot sums added, and the caller's per-particle pass if it gave one
+// (compute_forces_then), while the block's data is still in this core's cache. On one thread
+// that is the whole evaluation, a wavefront over the bands of the box. On several, the few
+// groups across two threads' bands (and the blocks in them) follow after one barrier.
 // No floating-point sum is shared between tasks and every sum has a fixed order, so which
 // thread runs which task changes no bit.
 #include <algorithm>
+#include <omp.h>
 
 #include "pair_scatter.hpp"
 #include "shearjam/block_split.hpp"
@@ -67,33 +67,23 @@ template <class F> void for_block_runs(const BlockSplit& s, std::size_t t, std::
   }
 }
 
-// Task t: t < blocks is block t (phase 1), t = blocks the pairs between blocks (phase 2).
-void run_task(std::size_t t, const Particles& p, ImageBox b, ForceField& f) {
+// Block t: its packed inputs and zeroed sums, per run of consecutive chunks, just before its
+// pairs read them (in this core's L2, not fetched back from L3 or memory as after one packing
+// pass over every particle: N = 262144, 8-16 MB of records), its own pairs, and its slots
+// zeroed for the groups to come.
+void run_block(std::size_t t, const Particles& p, ImageBox b, ForceField& f) {
   const BlockSplit& s = f.split;
   const std::size_t n = p.size();
   ForceTotals& tally = f.tally[t];
-  if (t == s.blocks) {
-    const std::size_t nx = s.x_first.size(), nbnd = s.boundary.size();
-    std::fill_n(f.cfx.begin(), nbnd, 0.0);
-    std::fill_n(f.cfy.begin(), nbnd, 0.0);
-    std::fill_n(f.ctau.begin(), nbnd, 0.0);
-    if (f.disks)
-      disk_range<true>(0, nx, s.x_first.data(), s.x_nbr.data(), s.x_sfirst.data(), s.x_snbr.data(),
-                       p, f, b, f.cfx.data(), f.cfy.data(), tally);
-    else
-      rod_range<true>(0, nx, s.x_first.data(), s.x_nbr.data(), s.x_sfirst.data(), s.x_snbr.data(),
-                      p, f, b, f.cfx.data(), f.cfy.data(), f.ctau.data(), tally);
-    return;
-  }
-  // the block's packed inputs and zeroed sums, per run of consecutive chunks, just before its
-  // pairs read them: in this core's L2, not fetched back from L3 or memory as after one packing
-  // pass over every particle (N = 262144: 8-16 MB of records)
   for_block_runs(s, t, n, [&](std::size_t i0, std::size_t i1) {
     f.disks ? prepare_disks(i0, i1 - i0, p, f) : prepare_rods(i0, i1 - i0, p, f);
     std::fill(f.fx.begin() + i0, f.fx.begin() + i1, 0.0);
     std::fill(f.fy.begin() + i0, f.fy.begin() + i1, 0.0);
     std::fill(f.tau.begin() + i0, f.tau.begin() + i1, 0.0);
   });
+  const auto q0 = static_cast<std::ptrdiff_t>(s.slot_start[t]),
+             q1 = static_cast<std::ptrdiff_t>(s.slot_start[t + 1]);
+  for (auto* c : {&f.cfx, &f.cfy, &f.ctau}) std::fill(c->begin() + q0, c->begin() + q1, 0.0);
   const auto k0 = static_cast<std::size_t>(s.own_start[t]),
              k1 = static_cast<std::size_t>(s.own_start[t + 1]);
   if (f.disks)
@@ -104,21 +94,64 @@ void run_task(std::size_t t, const Particles& p, ImageBox b, ForceField& f) {
                      f.fx.data(), f.fy.data(), f.tau.data(), tally);
 }
 
-// Phase 3 for block b: own sum + slot sum, for each of its boundary particles.
-void add_slots(std::size_t b, ForceField& f) {
+// Group g's pairs into their slots (both blocks must have run).
+void run_group(std::size_t g, const Particles& p, ImageBox b, ForceField& f) {
   const BlockSplit& s = f.split;
-  for (std::int32_t q = s.boundary_start[b]; q < s.boundary_start[b + 1]; ++q) {
-    const auto i = static_cast<std::size_t>(s.boundary[q]);
-    f.fx[i] += f.cfx[q];
-    f.fy[i] += f.cfy[q];
-    f.tau[i] += f.ctau[q];
-  }
+  const auto k0 = static_cast<std::size_t>(s.g_start[g]),
+             k1 = static_cast<std::size_t>(s.g_start[g + 1]);
+  ForceTotals& tally = f.tally[s.blocks + g];
+  if (f.disks)
+    disk_range<true>(k0, k1, s.x_first.data(), s.x_nbr.data(), s.x_sfirst.data(), s.x_snbr.data(),
+                     p, f, b, f.cfx.data(), f.cfy.data(), tally);
+  else
+    rod_range<true>(k0, k1, s.x_first.data(), s.x_nbr.data(), s.x_sfirst.data(), s.x_snbr.data(),
+                    p, f, b, f.cfx.data(), f.cfy.data(), f.ctau.data(), tally);
 }
 
-bool no_crossing(const std::vector<ForceTotals>& tally) {
-  for (const ForceTotals& t : tally)
-    if (t.crossed > 0) return false;
-  return true;
+// Block q's forces made final (own sum + its slots, other block increasing), then the
+// caller's pass over its runs of chunks, so that the pass streams (chunk by chunk, alternating
+// between the halves, it was 6% slower on one thread: disks, N = 16384).
+void finish_block(std::size_t q, std::size_t n, ForceField& f, const ChunkPass* then) {
+  const BlockSplit& s = f.split;
+  for (std::int32_t k = s.slot_start[q]; k < s.slot_start[q + 1]; ++k) {
+    const auto i = static_cast<std::size_t>(s.slot_particle[k]);
+    f.fx[i] += f.cfx[k];
+    f.fy[i] += f.cfy[k];
+    f.tau[i] += f.ctau[k];
+  }
+  if (then) for_block_runs(s, q, n, *then);
+}
+
+// The blocks of thread t of T: [first_block(t), first_block(t + 1)), consecutive, so that a
+// thread's blocks are one band of the box and most groups have both blocks on one thread.
+std::size_t first_block(std::size_t t, std::size_t T, std::size_t B) { return t * B / T; }
+std::size_t owner(std::size_t q, std::size_t T, std::size_t B) { return ((q + 1) * T - 1) / B; }
+
+// Whether every group of block q has both blocks on q's thread.
+bool inner(const BlockSplit& s, std::size_t q, std::size_t T) {
+  if (s.max_partner[q] < 0) return true;
+  const std::size_t t = owner(q, T, s.blocks);
+  return owner(static_cast<std::size_t>(s.min_partner[q]), T, s.blocks) == t &&
+         owner(static_cast<std::size_t>(s.max_partner[q]), T, s.blocks) == t;
+}
+
+// One thread's share: its blocks in order, each followed by the groups it completes whose
+// other block is this thread's too, and by the blocks whose forces are then final (their
+// data still in cache). Blocks with a group across threads wait for the second phase.
+void run_share(std::size_t t, std::size_t T, const Particles& p, ImageBox b, ForceField& f,
+               const ChunkPass* then) {
+  const BlockSplit& s = f.split;
+  const std::size_t B = s.blocks;
+  for (std::size_t k = first_block(t, T, B); k < first_block(t + 1, T, B); ++k) {
+    run_block(k, p, b, f);
+    for (auto g = static_cast<std::size_t>(s.hi_start[k]);
+         g < static_cast<std::size_t>(s.hi_start[k + 1]); ++g)
+      if (owner(static_cast<std::size_t>(s.g_lo[g]), T, B) == t) run_group(g, p, b, f);
+    for (std::int32_t r = s.fin_start[k]; r < s.fin_start[k + 1]; ++r) {
+      const auto q = static_cast<std::size_t>(s.fin_block[r]);
+      if (inner(s, q, T)) finish_block(q, p.size(), f, then);
+    }
+  }
 }
 
 } // namespace
@@ -136,44 +169,48 @@ void compute_forces_blocks(const Particles& p, const Box& box, const NeighborLis
       f.split.tasks_per_block * kParticleChunk != f.block_particles)
     split_pairs(nl, n, f.block_particles, f.split); // at list rebuilds only
   const BlockSplit& s = f.split;
-  const std::size_t nbnd = s.boundary.size(), tasks = s.blocks + 1;
+  const std::size_t nslot = s.slot_particle.size(), B = s.blocks, G = s.groups();
   // resize, not assign: no allocation once the arrays have reached their largest size
-  if (f.cfx.size() < nbnd)
-    for (auto* v : {&f.cfx, &f.cfy, &f.ctau}) v->resize(nbnd);
-  f.tally.assign(tasks, ForceTotals{});
+  if (f.cfx.size() < nslot)
+    for (auto* v : {&f.cfx, &f.cfy, &f.ctau}) v->resize(nslot);
+  f.tally.assign(B + G, ForceTotals{});
   if (!f.disks && f.pack.size() != n) f.pack.resize(n); // once per run, not per step
   if (f.disks && f.disk_pack.size() != n) f.disk_pack.resize(n);
   const ImageBox b = box.image();
-#pragma omp parallel num_threads(f.threads)
+  const auto T = static_cast<std::size_t>(std::max(1, f.threads));
+  // groups across threads (none on one thread): the same answer on every thread of the team
+  bool across = false;
+  for (std::size_t g = 0; g < G && !across; ++g)
+    across = owner(static_cast<std::size_t>(s.g_lo[g]), T, B) !=
+             owner(static_cast<std::size_t>(s.g_hi[g]), T, B);
+#pragma omp parallel num_threads(static_cast<int>(T))
   {
-    // the blocks (packing, zeroing, own pairs), then the pairs between blocks, which read
-    // every block's packed records, on one thread, then the slot sums
-#pragma omp for schedule(static)
-    for (std::size_t t = 0; t < s.blocks; ++t) run_task(t, p, b, f);
-#pragma omp single
-    run_task(s.blocks, p, b, f);
-    // With a pass, no barrier after the slot sums: block q's sums and its particles' pass run
-    // on the same thread, as OpenMP assigns the iterations of two static loops of the same
-    // count in one region to the same threads (OpenMP 5.2, 11.5.3).
-    if (then) {
-#pragma omp for schedule(static) nowait
-      for (std::size_t q = 0; q < s.blocks; ++q) add_slots(q, f);
-    } else {
-#pragma omp for schedule(static)
-      for (std::size_t q = 0; q < s.blocks; ++q) add_slots(q, f);
+    // (a team smaller than asked for: only thread 0 of a team of one, which then runs all)
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
+    const auto me = static_cast<std::size_t>(omp_get_thread_num());
+    if (team == T) {
+      run_share(me, T, p, b, f, then);
+    } else if (me == 0) {
+      for (std::size_t t = 0; t < T; ++t) run_share(t, T, p, b, f, then);
     }
-    // the caller's per-particle pass, once the block's forces are final and only if no spines
-    // crossed (the tallies are final after the single's barrier, every thread sees the same
-    // ones and takes the same branch): block by block in the blocks' schedule, so each core
-    // reads the forces it wrote, over each block's runs of chunks, so the pass streams (chunk
-    // by chunk, alternating between the halves, it was 6% slower on one thread: disks,
-    // N = 16384)
-    if (then && no_crossing(f.tally)) {
-#pragma omp for schedule(static) nowait // the region's end waits
-      for (std::size_t t = 0; t < s.blocks; ++t) for_block_runs(s, t, n, *then);
+    if (across) {
+#pragma omp barrier
+      // the groups across threads: no two share a slot, so any thread, any order
+#pragma omp for schedule(dynamic, 1)
+      for (std::size_t g = 0; g < G; ++g)
+        if (owner(static_cast<std::size_t>(s.g_lo[g]), T, B) !=
+            owner(static_cast<std::size_t>(s.g_hi[g]), T, B))
+          run_group(g, p, b, f);
+      // then the blocks that waited for them, each on the thread that ran it
+      for (std::size_t t = 0; t < T; ++t) {
+        if (team == T && t != me) continue;
+        if (team != T && me != 0) break;
+        for (std::size_t q = first_block(t, T, B); q < first_block(t + 1, T, B); ++q)
+          if (!inner(s, q, T)) finish_block(q, n, f, then);
+      }
     }
   }
-  // blow-ups: counted over every task; the first one in task order (blocks, then between)
+  // blow-ups: counted over every task; the first one in task order (blocks, then groups)
   for (const ForceTotals& t : f.tally) {
     if (t.crossed > 0 && tot.crossed == 0) {
       tot.crossed_i = t.crossed_i;

@@ -115,8 +115,8 @@ void Heun::check_crossed(std::int64_t n) const {
                n, strain_at(n));
 }
 
-void Heun::begin(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample,
-                 Sampler* sampler) {
+double Heun::first_setup(Particles& p, Box& box, NeighborList& nl, std::int64_t n,
+                         Sample* sample) {
   if (p.size() != mob_.inv_area.size())
     throw std::invalid_argument("Heun: particles differ from those it was built for");
   if (!shear_) {
@@ -131,7 +131,34 @@ void Heun::begin(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sampl
   nl.update(p, box, g);
   // Under compression and pure shear, in box units the host's affine motion drops out: the
   // velocities are the non-affine ones (pure shear still turns the rods).
-  const double rate = shear_ ? rate_at(n) : 0.0;
+  return shear_ ? rate_at(n) : 0.0;
+}
+
+void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample,
+                Sampler* sampler) {
+  if (sample != nullptr || !samples_) {
+    begin(p, box, nl, n, sample, sampler);
+    finish(p, box, nl, n);
+    return;
+  }
+  // begin + finish with the predictor (and its count for the list) in the first evaluation's
+  // pass: by blocks each block is predicted as soon as its forces are final, while its data is
+  // in cache, with no pass of its own over the particles (element-wise: the same bits)
+  const double rate = first_setup(p, box, nl, n, sample);
+  const Second s = second_setup(p, box, nl, n);
+  std::atomic<std::int64_t> moved{0};
+  compute_forces_then(p, box, nl, f_, tot_, [&](std::size_t b, std::size_t e) {
+    velocities_chunk(p, mob_, f_, rate, pure_rate_, b, e, vx1_.data(), vy1_.data(), w1_.data());
+    const std::int64_t m = predict(p, nl, s, b, e);
+    if (m > 0) moved.fetch_add(m, std::memory_order_relaxed);
+  });
+  check_crossed(n);
+  second_stage(p, box, nl, n, s, moved.load());
+}
+
+void Heun::begin(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample,
+                 Sampler* sampler) {
+  const double rate = first_setup(p, box, nl, n, sample);
   // (compression: the totals always, for the caller's pressure threshold)
   if (sample == nullptr && samples_) { // forces only, the velocities in the same threads
     compute_forces_then(p, box, nl, f_, tot_, [&](std::size_t b, std::size_t e) {
@@ -223,28 +250,42 @@ void Heun::wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g
   }
 }
 
-void Heun::finish(Particles& p, Box& box, NeighborList& nl, std::int64_t n) {
-  const std::size_t np = p.size();
+Heun::Second Heun::second_setup(const Particles& p, const Box& box, const NeighborList& nl,
+                                std::int64_t n) const {
   // shear: the box is fixed; compression and pure shear: its sides change by lambda_x, lambda_y
   // over the step (box units)
-  Box b1 = box;
-  if (!shear_) set_box_sides(b1, n + 1);
-  const double lx = shear_ ? 1.0 : b1.Lx / box.Lx, ly = shear_ ? 1.0 : b1.Ly / box.Ly;
-  const double g1 = box_strain_at(n + 1);
-  b1.gamma = lees_edwards_offset(g1);
-  // The predictor, and in the same pass the list's validity test at the predicted state (what
-  // nl.update(p, b1, g1) would count in a region of its own)
-  const NeighborList::MoveTest test = nl.move_test(p, b1, g1);
-  const std::int64_t moved = count_chunks(np, threads_, [&](std::size_t b, std::size_t e) {
-    predict_scaled(e - b, dt_, lx, p.x.data() + b, x0_.data() + b, vx1_.data() + b);
-    predict_scaled(e - b, dt_, ly, p.y.data() + b, y0_.data() + b, vy1_.data() + b);
-    predict_scaled(e - b, dt_, 1.0, p.theta.data() + b, th0_.data() + b, w1_.data() + b);
-    return test.ok ? nl.count_moved(test, p, b, e) : std::int64_t{0};
-  });
-  box.Lx = b1.Lx;
-  box.Ly = b1.Ly;
-  box.gamma = b1.gamma;
-  nl.update_counted(p, box, g1, test, moved);
+  Second s{box, 1.0, 1.0, box_strain_at(n + 1), {}};
+  if (!shear_) set_box_sides(s.b1, n + 1);
+  if (!shear_) s.lx = s.b1.Lx / box.Lx, s.ly = s.b1.Ly / box.Ly;
+  s.b1.gamma = lees_edwards_offset(s.g1);
+  // the list's validity test at the predicted state (what nl.update(p, b1, g1) would count in a
+  // region of its own)
+  s.test = nl.move_test(p, s.b1, s.g1);
+  return s;
+}
+
+std::int64_t Heun::predict(Particles& p, const NeighborList& nl, const Second& s, std::size_t b,
+                           std::size_t e) {
+  predict_scaled(e - b, dt_, s.lx, p.x.data() + b, x0_.data() + b, vx1_.data() + b);
+  predict_scaled(e - b, dt_, s.ly, p.y.data() + b, y0_.data() + b, vy1_.data() + b);
+  predict_scaled(e - b, dt_, 1.0, p.theta.data() + b, th0_.data() + b, w1_.data() + b);
+  return s.test.ok ? nl.count_moved(s.test, p, b, e) : std::int64_t{0};
+}
+
+void Heun::finish(Particles& p, Box& box, NeighborList& nl, std::int64_t n) {
+  const Second s = second_setup(p, box, nl, n);
+  const std::int64_t moved = count_chunks(
+      p.size(), threads_, [&](std::size_t b, std::size_t e) { return predict(p, nl, s, b, e); });
+  second_stage(p, box, nl, n, s, moved);
+}
+
+void Heun::second_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n,
+                        const Second& s, std::int64_t moved) {
+  const double lx = s.lx, ly = s.ly, g1 = s.g1;
+  box.Lx = s.b1.Lx;
+  box.Ly = s.b1.Ly;
+  box.gamma = s.b1.gamma;
+  nl.update_counted(p, box, g1, s.test, moved);
   // The second evaluation, and in the same threads, as soon as each block's forces are final:
   // the velocities, the corrector, and the counts of non-finite results and of particles that
   // left the primary cell (exact integer counts, in any order).

@@ -5,15 +5,22 @@
 //
 // A block is a fixed run of kBlockParticles / kParticleChunk consecutive tasks of the
 // interleaved chunk order (chunk_at, parallel.hpp): about the same range of rows of the box
-// for both species, since each is numbered along rows from kRowOrderMin particles on. The
-// pairs of the list fall into
+// for both species, since each is numbered along rows from kRowOrderMin particles on, so a
+// block mostly has pairs with the blocks above and below it. The pairs of the list fall into
 //  - each block's own pairs (both particles in it), in list order: summed by the serial fused
-//    loop into the block's particles, on whichever thread runs the block;
-//  - the pairs between blocks, in list order: summed by the same loop into compact per-slot
-//    arrays, one slot per particle with such a pair (a "boundary" particle);
-// and the force on a particle is its own block's sum plus, for a boundary particle, its slot's
-// sum, in that order. The split depends only on the list and on the block size, never on the
-// thread count, so neither does any bit. With one block it is the serial evaluation itself.
+//    loop into the block's particles;
+//  - the pairs between blocks, grouped by their two blocks (lo < hi; groups ordered by hi,
+//    then lo), in list order within a group: summed by the same loop into compact per-slot
+//    arrays, one slot per particle and other block it has pairs with (a "boundary" particle
+//    has one slot per such block);
+// and the force on a particle is its own block's sum plus its slots' sums, in increasing
+// order of the other block. Each sum has one order, fixed by the list and the block size
+// alone, and no two groups share a slot, so the groups may run in any order on any thread:
+// no bit depends on the thread count. With one block it is the serial evaluation itself.
+//
+// A block's forces are final once its own pairs and every group it is in are summed: at the
+// latest when block last(q) = max(q, hi of its groups) has run, which is what lets one thread
+// finish each block (add its slots, run the caller's pass) while its data is still in cache.
 #include <cstddef>
 #include <cstdint>
 #include <vector>
@@ -34,18 +41,28 @@ struct BlockSplit {
   std::uint64_t generation = 0;        // NeighborList::generation() of the list it was made from
   std::vector<std::int32_t> own_start; // block b's own pairs: [own_start[b], own_start[b+1])
   std::vector<std::int32_t> own_first, own_nbr; // the own pairs, block by block
-  std::vector<std::int32_t> x_first, x_nbr;     // the pairs between blocks (particle indices)
-  std::vector<std::int32_t> x_sfirst, x_snbr;   // ... and their particles' slots
+  // the pairs between blocks, group by group (particle indices, and their particles' slots)
+  std::vector<std::int32_t> x_first, x_nbr, x_sfirst, x_snbr;
+  // group g: blocks g_lo[g] < g_hi[g], pairs [g_start[g], g_start[g+1]) of the x_ arrays;
+  // the groups of hi = k are [hi_start[k], hi_start[k+1])
+  std::vector<std::int32_t> g_lo, g_hi, g_start, hi_start;
   // block b's chunks c (particles [c kParticleChunk, ...)), increasing:
   // chunk_list[chunk_start[b] .. chunk_start[b+1])
   std::vector<std::int32_t> chunk_list, chunk_start;
-  // boundary particles, block by block (increasing index within a block); slot = position
-  std::vector<std::int32_t> boundary, boundary_start;
+  // slots, block by block, particle by particle (increasing index), other block increasing:
+  // slot q is particle slot_particle[q]'s sum of its pairs with one other block; block b's
+  // slots are [slot_start[b], slot_start[b+1])
+  std::vector<std::int32_t> slot_particle, slot_start;
+  // block b's lowest and highest other block in a group (-1: none), and the blocks whose
+  // forces are final after block k has run (last(q) = k): fin_block[fin_start[k] ..)
+  std::vector<std::int32_t> min_partner, max_partner, fin_start, fin_block;
   // scratch of the split (kept to avoid allocation at rebuilds)
   std::vector<std::int32_t> block_of, slot_of;
+  std::vector<std::int64_t> sort_keys;
 
   // Chunks [c kParticleChunk, ...) of block b, increasing, into `out` (cleared first).
   void chunks_of(std::size_t b, std::vector<std::size_t>& out) const;
+  std::size_t groups() const { return g_lo.size(); }
 };
 
 // Blocks of n particles with block_particles per block (a multiple of kParticleChunk).

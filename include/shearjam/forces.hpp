@@ -87,13 +87,15 @@ void compute_forces(const Particles& p, const Box& box, const NeighborList& nl, 
                     ForceTotals& tot, bool want_totals = true,
                     std::vector<ContactRecord>* contacts = nullptr);
 
-// The forces-only evaluation (compute_forces with want_totals = false), then `then` over every
-// particle, in runs of whole chunks, once every force is final - unless spines crossed
-// (tot.crossed > 0: the caller reports it and `then` is not called). By blocks, the pass runs
-// inside the evaluation's own parallel region, block by block in the blocks' schedule (each
-// core reads the forces its blocks wrote): one fork, join and wait per evaluation fewer.
-// Otherwise it is for_chunks after the evaluation. `then` must be element-wise (the same bits
-// for any split into runs).
+// The forces-only evaluation (compute_forces with want_totals = false), and `then` over every
+// particle, in runs of whole chunks, as soon as the particles' forces are final. By blocks,
+// the pass runs inside the evaluation's own parallel region, block by block as each block is
+// finished (forces_blocks.cpp), on the core that summed its forces and while they are in its
+// cache; it may then write those particles' state (the corrector writes positions), since no
+// pair still to be summed reads them. Otherwise it is for_chunks after the evaluation. `then`
+// must be element-wise (the same bits for any split into runs). If spines crossed
+// (tot.crossed > 0) the state is lost and the caller reports it: the serial loop then never
+// calls `then`, by blocks it may have run on the blocks finished before.
 void compute_forces_then(const Particles& p, const Box& box, const NeighborList& nl,
                          ForceField& f, ForceTotals& tot, const ChunkPass& then);
 

@@ -65,11 +65,10 @@ public:
   // step n, before the step) goes to the sampler, which fills it; without a sampler only the
   // stress, energy and order parameters are measured, no contact statistics. Throws BlowUp.
   // Sampling needs a flow with a deviatoric strain rate (not isotropic compression).
+  // Without a sample (and under a flow that samples), the predictor runs in the first
+  // evaluation's per-particle pass, beside the velocities: the same bits as begin + finish.
   void step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample,
-            Sampler* sampler = nullptr) {
-    begin(p, box, nl, n, sample, sampler);
-    finish(p, box, nl, n);
-  }
+            Sampler* sampler = nullptr);
   // The two halves of step(): begin() evaluates the configuration at step n (forces, totals(),
   // the first-stage velocities; under compression the totals always, so that a caller can stop
   // at the configuration where the pressure first passes a threshold), finish() completes the
@@ -112,6 +111,23 @@ public:
   const ForceTotals& totals() const { return tot_; }
 
 private:
+  // What the predictor and the second stage of step n need: the box after the step, its
+  // change over the step (box units), and the list's validity test at the predicted state.
+  struct Second {
+    Box b1;
+    double lx, ly, g1;
+    NeighborList::MoveTest test;
+  };
+  // The first stage's setup (box sides, offset, list); returns the host shear rate.
+  double first_setup(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample);
+  Second second_setup(const Particles& p, const Box& box, const NeighborList& nl,
+                      std::int64_t n) const;
+  // The predictor of particles [b, e); returns how many are over the list's threshold.
+  std::int64_t predict(Particles& p, const NeighborList& nl, const Second& s, std::size_t b,
+                       std::size_t e);
+  // The list update for the predicted state, then the second evaluation and the corrector.
+  void second_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n, const Second& s,
+                    std::int64_t moved);
   void check_crossed(std::int64_t n) const;
   // Wraps the particles outside the primary cell into it (the corrector counts them).
   void wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g);

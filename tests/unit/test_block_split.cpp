@@ -1,10 +1,13 @@
 // The neighbour list split by blocks (block_split.hpp), checked against its definition pair by
 // pair: every listed pair exactly once, either among its block's own pairs (both particles in
-// the block, in list order) or among the pairs between blocks (in list order), with slots that
-// name exactly the particles that have such a pair, grouped by block. And the blocks are
-// regions of space for a row-ordered system: few pairs cross between them.
+// the block, in list order) or among the pairs between blocks (grouped by their two blocks,
+// groups ordered by the higher block then the lower, list order within a group), with one slot
+// per particle and other block it has pairs with, ordered by block, particle and other block,
+// and the blocks each block's forces wait for. And the blocks are regions of space for a
+// row-ordered system: few pairs cross between them.
 #include <gtest/gtest.h>
 
+#include <map>
 #include <set>
 
 #include "sheared_state.hpp"
@@ -49,16 +52,18 @@ void check_split(const NeighborList& nl, std::size_t n, std::size_t block) {
   for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(seen[i], 1) << i;
   // pairs: the list's own pairs of each block and the pairs between, each in list order
   std::vector<std::vector<std::pair<int, int>>> own(s.blocks);
-  std::vector<std::pair<int, int>> between;
-  std::set<int> boundary;
+  // the pairs between blocks by definition: group (hi, lo) -> its pairs in list order; each
+  // particle's other blocks
+  std::map<std::pair<std::size_t, std::size_t>, std::vector<std::pair<int, int>>> between;
+  std::vector<std::set<std::size_t>> others(n);
   for (std::size_t k = 0; k < nl.pairs(); ++k) {
     const int i = nl.first()[k], j = nl.nbr()[k];
     if (blk[i] == blk[j]) {
       own[blk[i]].push_back({i, j});
     } else {
-      between.push_back({i, j});
-      boundary.insert(i);
-      boundary.insert(j);
+      between[{std::max(blk[i], blk[j]), std::min(blk[i], blk[j])}].push_back({i, j});
+      others[i].insert(blk[j]);
+      others[j].insert(blk[i]);
     }
   }
   for (std::size_t b = 0; b < s.blocks; ++b) {
@@ -69,22 +74,69 @@ void check_split(const NeighborList& nl, std::size_t n, std::size_t block) {
       EXPECT_EQ(s.own_nbr[k], own[b][q].second);
     }
   }
-  ASSERT_EQ(s.x_first.size(), between.size());
-  ASSERT_EQ(s.boundary.size(), boundary.size());
-  for (std::size_t k = 0; k < between.size(); ++k) {
-    EXPECT_EQ(s.x_first[k], between[k].first);
-    EXPECT_EQ(s.x_nbr[k], between[k].second);
-    EXPECT_EQ(s.boundary[static_cast<std::size_t>(s.x_sfirst[k])], between[k].first);
-    EXPECT_EQ(s.boundary[static_cast<std::size_t>(s.x_snbr[k])], between[k].second);
-  }
-  for (std::size_t b = 0; b < s.blocks; ++b)
-    for (std::int32_t q = s.boundary_start[b]; q < s.boundary_start[b + 1]; ++q) {
-      EXPECT_EQ(blk[static_cast<std::size_t>(s.boundary[q])], b);
-      EXPECT_TRUE(boundary.count(s.boundary[q]));
-      if (q > s.boundary_start[b]) {
-        EXPECT_LT(s.boundary[q - 1], s.boundary[q]);
+  // slots: (block, particle, other block) in increasing order
+  std::vector<std::size_t> slot_base(n, 0);
+  std::size_t nslot = 0;
+  std::vector<std::size_t> slot_start(s.blocks + 1, 0);
+  for (std::size_t b = 0; b < s.blocks; ++b) {
+    for (std::size_t i = 0; i < n; ++i)
+      if (blk[i] == b && !others[i].empty()) {
+        slot_base[i] = nslot;
+        for (std::size_t o = 0; o < others[i].size(); ++o) {
+          ASSERT_LT(nslot, s.slot_particle.size());
+          EXPECT_EQ(s.slot_particle[nslot++], static_cast<std::int32_t>(i));
+        }
       }
+    slot_start[b + 1] = nslot;
+  }
+  ASSERT_EQ(s.slot_particle.size(), nslot);
+  for (std::size_t b = 0; b <= s.blocks; ++b)
+    EXPECT_EQ(static_cast<std::size_t>(s.slot_start[b]), slot_start[b]);
+  const auto slot_of = [&](int i, std::size_t other) {
+    return static_cast<std::int32_t>(
+        slot_base[i] + static_cast<std::size_t>(std::distance(
+                           others[i].begin(), others[i].find(other))));
+  };
+  // groups and their pairs, with each pair's two slots
+  ASSERT_EQ(s.groups(), between.size());
+  std::size_t g = 0, k = 0;
+  std::vector<std::size_t> hi_count(s.blocks + 1, 0), last(s.blocks);
+  for (std::size_t q = 0; q < s.blocks; ++q) last[q] = q;
+  for (const auto& [key, pairs] : between) {
+    EXPECT_EQ(s.g_hi[g], static_cast<std::int32_t>(key.first));
+    EXPECT_EQ(s.g_lo[g], static_cast<std::int32_t>(key.second));
+    EXPECT_EQ(static_cast<std::size_t>(s.g_start[g]), k);
+    ++hi_count[key.first + 1];
+    last[key.second] = std::max(last[key.second], key.first);
+    for (const auto& [i, j] : pairs) {
+      EXPECT_EQ(s.x_first[k], i);
+      EXPECT_EQ(s.x_nbr[k], j);
+      EXPECT_EQ(s.x_sfirst[k], slot_of(i, blk[j]));
+      EXPECT_EQ(s.x_snbr[k], slot_of(j, blk[i]));
+      ++k;
     }
+    ++g;
+  }
+  ASSERT_EQ(s.x_first.size(), k);
+  EXPECT_EQ(static_cast<std::size_t>(s.g_start[g]), k);
+  for (std::size_t b = 0; b < s.blocks; ++b) {
+    hi_count[b + 1] += hi_count[b];
+    EXPECT_EQ(static_cast<std::size_t>(s.hi_start[b + 1]), hi_count[b + 1]);
+  }
+  // each block once among the blocks final after block last(q) = max(q, its groups' hi)
+  std::vector<int> finished(s.blocks, 0);
+  for (std::size_t kk = 0; kk < s.blocks; ++kk)
+    for (std::int32_t r = s.fin_start[kk]; r < s.fin_start[kk + 1]; ++r) {
+      const auto q = static_cast<std::size_t>(s.fin_block[r]);
+      ++finished[q];
+      EXPECT_EQ(last[q], kk) << "block " << q;
+    }
+  for (std::size_t q = 0; q < s.blocks; ++q) EXPECT_EQ(finished[q], 1) << q;
+  // with bands of 256 particles (~4 rows of rods), some particles reach two other blocks:
+  // the case of several slots per particle is exercised
+  if (block == 256) {
+    EXPECT_TRUE(std::any_of(others.begin(), others.end(), [](const auto& o) { return o.size() > 1; }));
+  }
 }
 
 } // namespace

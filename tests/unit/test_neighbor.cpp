@@ -200,7 +200,8 @@ TEST(ForcePaths, CrossedSpinesAreReportedByBlocks) {
 
 // compute_forces_then hands every particle to the pass exactly once, after every force is final
 // (the pass sees the forces compute_forces gives, bit for bit), on the serial path and by blocks
-// on 1, 2 and 3 threads; when spines crossed it does not call the pass at all.
+// on 1, 2 and 3 threads; when spines crossed the serial path does not call the pass at all, and
+// by blocks (which runs it on each block as soon as that block is final) never twice.
 TEST(ForcePaths, PassAfterForcesSeesFinalForcesOnce) {
   for (double alpha : {0.0, 4.0}) {
     System s = testing_support::sheared(1024, alpha, alpha == 0.0 ? 0.84 : 0.90, 1e-3, 200, 0.1);
@@ -252,10 +253,17 @@ TEST(ForcePaths, PassAfterForcesSeesFinalForcesOnce) {
       f.threads = threads;
       if (blocks) f.parallel_min = 0, f.block_particles = 256;
       ForceTotals tot;
-      std::atomic<int> calls{0};
-      compute_forces_then(p, box, nl, f, tot, [&](std::size_t, std::size_t) { ++calls; });
+      std::vector<std::atomic<int>> seen(1024);
+      compute_forces_then(p, box, nl, f, tot, [&](std::size_t b, std::size_t e) {
+        for (std::size_t i = b; i < e; ++i) ++seen[i];
+      });
       EXPECT_EQ(tot.crossed, 1);
-      EXPECT_EQ(calls.load(), 0) << (blocks ? "blocks, " : "") << threads << " threads";
+      int calls = 0, twice = 0;
+      for (const auto& c : seen) calls += c.load(), twice += c.load() > 1;
+      if (!blocks) {
+        EXPECT_EQ(calls, 0) << threads << " threads";
+      }
+      EXPECT_EQ(twice, 0) << (blocks ? "blocks, " : "") << threads << " threads";
     }
 }
 

@@ -98,6 +98,51 @@ TEST(ThreadsChangeNoBitPureShear, WholeRun) { expect_same_for_every_count(1.0, 0
 
 INSTANTIATE_TEST_SUITE_P(Alphas, ThreadsChangeNoBit, ::testing::Values(0.0, 0.01, 4.0));
 
+// Heun::step without a sample predicts inside the first evaluation's pass (block by block, as
+// soon as a block's forces are final); begin + finish predict in a pass of their own after it.
+// The same bits, list rebuilds included, by blocks (N = 9000: two blocks) on 2 threads, under
+// steady shear (disks, rods) and pure shear (the box deforming: the scaled predictor and test).
+TEST(HeunStep, PredictorInTheFirstPassIsBeginPlusFinish) {
+  for (int variant : {0, 1, 2}) {
+    System s = variant < 2 ? testing_support::sheared(9000, variant == 0 ? 0.0 : 4.0,
+                                                      variant == 0 ? 0.84 : 0.90, 1e-3, 0, 0.4995)
+                           : System([] {
+                               Config c;
+                               c.system.N = 9000;
+                               c.system.alpha = 1.0;
+                               c.system.phi = 0.85;
+                               c.shear.protocol = "pure";
+                               c.shear.rate = 2e-3;
+                               c.shear.strain = 1.0;
+                               c.shear.discard = 0.0;
+                               return c;
+                             }());
+    s.set_threads(2);
+    Particles p1 = s.particles, p2 = s.particles;
+    Box b1 = s.box, b2 = s.box;
+    NeighborList n1 = s.nlist, n2 = s.nlist;
+    Heun h1 = s.heun, h2 = s.heun;
+    const std::uint64_t builds0 = n1.builds();
+    int builds_differ = 0; // after a step: a rebuild decided at the same stage of the same step
+    for (std::int64_t k = s.step; k < s.step + 300; ++k) {
+      h1.step(p1, b1, n1, k, nullptr);
+      h2.begin(p2, b2, n2, k);
+      h2.finish(p2, b2, n2, k);
+      builds_differ += n1.builds() != n2.builds();
+    }
+    EXPECT_EQ(builds_differ, 0) << variant;
+    EXPECT_TRUE(uses_blocks(h1.forces(), p1.size()));
+    EXPECT_GT(n1.builds(), builds0 + 1) << variant; // rebuilds decided inside the pass
+    EXPECT_EQ(n1.builds(), n2.builds()) << variant;
+    EXPECT_TRUE(same_bits(p1.x, p2.x)) << variant;
+    EXPECT_TRUE(same_bits(p1.y, p2.y)) << variant;
+    EXPECT_TRUE(same_bits(p1.theta, p2.theta)) << variant;
+    EXPECT_EQ(b1.Lx, b2.Lx);
+    EXPECT_EQ(b1.Ly, b2.Ly);
+    EXPECT_EQ(b1.gamma, b2.gamma);
+  }
+}
+
 TEST(Threads, ZeroMeansEveryCore) {
   EXPECT_GE(resolve_threads(0), 1);
   EXPECT_EQ(resolve_threads(3), 3);
