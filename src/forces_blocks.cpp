@@ -185,7 +185,8 @@ void compute_forces_blocks(const Particles& p, const Box& box, const NeighborLis
              owner(static_cast<std::size_t>(s.g_hi[g]), T, B);
 #pragma omp parallel num_threads(static_cast<int>(T))
   {
-    // (a team smaller than asked for: only thread 0 of a team of one, which then runs all)
+    // (a team smaller than asked for, e.g. inside another parallel region: thread 0 runs every
+    // share, so the work and its order stay those of T threads)
     const auto team = static_cast<std::size_t>(omp_get_num_threads());
     const auto me = static_cast<std::size_t>(omp_get_thread_num());
     if (team == T) {
