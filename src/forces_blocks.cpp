@@ -127,6 +127,12 @@ void finish_block(std::size_t q, std::size_t n, ForceField& f, const ChunkPass* 
 std::size_t first_block(std::size_t t, std::size_t T, std::size_t B) { return t * B / T; }
 std::size_t owner(std::size_t q, std::size_t T, std::size_t B) { return ((q + 1) * T - 1) / B; }
 
+// Whether group g's two blocks are on different threads (then it waits for the barrier).
+bool across_threads(const BlockSplit& s, std::size_t g, std::size_t T) {
+  return owner(static_cast<std::size_t>(s.g_lo[g]), T, s.blocks) !=
+         owner(static_cast<std::size_t>(s.g_hi[g]), T, s.blocks);
+}
+
 // Whether every group of block q has both blocks on q's thread.
 bool inner(const BlockSplit& s, std::size_t q, std::size_t T) {
   if (s.max_partner[q] < 0) return true;
@@ -146,7 +152,7 @@ void run_share(std::size_t t, std::size_t T, const Particles& p, ImageBox b, For
     run_block(k, p, b, f);
     for (auto g = static_cast<std::size_t>(s.hi_start[k]);
          g < static_cast<std::size_t>(s.hi_start[k + 1]); ++g)
-      if (owner(static_cast<std::size_t>(s.g_lo[g]), T, B) == t) run_group(g, p, b, f);
+      if (!across_threads(s, g, T)) run_group(g, p, b, f); // hi = k is this thread's
     for (std::int32_t r = s.fin_start[k]; r < s.fin_start[k + 1]; ++r) {
       const auto q = static_cast<std::size_t>(s.fin_block[r]);
       if (inner(s, q, T)) finish_block(q, p.size(), f, then);
@@ -180,9 +186,7 @@ void compute_forces_blocks(const Particles& p, const Box& box, const NeighborLis
   const auto T = static_cast<std::size_t>(std::max(1, f.threads));
   // groups across threads (none on one thread): the same answer on every thread of the team
   bool across = false;
-  for (std::size_t g = 0; g < G && !across; ++g)
-    across = owner(static_cast<std::size_t>(s.g_lo[g]), T, B) !=
-             owner(static_cast<std::size_t>(s.g_hi[g]), T, B);
+  for (std::size_t g = 0; g < G && !across; ++g) across = across_threads(s, g, T);
 #pragma omp parallel num_threads(static_cast<int>(T))
   {
     // (a team smaller than asked for, e.g. inside another parallel region: thread 0 runs every
@@ -199,9 +203,7 @@ void compute_forces_blocks(const Particles& p, const Box& box, const NeighborLis
       // the groups across threads: no two share a slot, so any thread, any order
 #pragma omp for schedule(dynamic, 1)
       for (std::size_t g = 0; g < G; ++g)
-        if (owner(static_cast<std::size_t>(s.g_lo[g]), T, B) !=
-            owner(static_cast<std::size_t>(s.g_hi[g]), T, B))
-          run_group(g, p, b, f);
+        if (across_threads(s, g, T)) run_group(g, p, b, f);
       // then the blocks that waited for them, each on the thread that ran it
       for (std::size_t t = 0; t < T; ++t) {
         if (team == T && t != me) continue;
