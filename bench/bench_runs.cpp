@@ -15,7 +15,9 @@
 //    rebuild, reorder.hpp), so the benchmark pays the memory traffic a real run pays.
 //    --order shuffled measures the scrambled numbering (docs/performance.md).
 // Beside each two-thread row: two independent one-thread runs side by side (side_by_side), the
-// speed-up this machine gives perfectly parallel work with the same code.
+// speed-up this machine gives perfectly parallel work with the same code. After the table: one
+// thread pinned to each CPU in turn (disks, N = 16384), how unequal the cores are (--per-cpu:
+// that alone); --N with a size outside the table (256 or 1024 k^2) measures that size alone.
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -24,7 +26,9 @@
 #include <fmt/format.h>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <pthread.h>
 #include <random>
+#include <sched.h>
 #include <string>
 #include <thread>
 #include <unistd.h>
@@ -143,7 +147,8 @@ struct Result {
   std::int64_t steps_timed, rebuilds; // over the timed stretches
   // "> steps" when the timed stretches saw no rebuild (large N: a few hundred steps)
   std::string rebuild_text() const {
-    return rebuilds > 0 ? fmt::format("{:.0f}", steps_per_rebuild) : fmt::format("> {}", steps_timed);
+    return rebuilds > 0 ? fmt::format("{:.0f}", steps_per_rebuild)
+                        : fmt::format("> {}", steps_timed);
   }
 };
 
@@ -197,16 +202,81 @@ double side_by_side(const Config& c, int repeats, double min_seconds) {
   return rate[0] + rate[1];
 }
 
+// One-thread runs of c pinned to each CPU this process may use, in turn (a thread of its own per
+// CPU, pthread_setaffinity_np): how unequal the cores are. A VM's vCPUs can differ by tens of
+// percent; a two-thread run, whose threads share every step's work, then waits for the slower.
+std::vector<std::pair<int, Result>> per_cpu(const Config& c, int repeats, double min_seconds) {
+  cpu_set_t allowed;
+  CPU_ZERO(&allowed);
+  if (sched_getaffinity(0, sizeof allowed, &allowed) != 0) return {};
+  std::vector<std::pair<int, Result>> out;
+  for (int cpu = 0; cpu < CPU_SETSIZE; ++cpu) {
+    if (!CPU_ISSET(cpu, &allowed)) continue;
+    Result r{};
+    bool pinned = false;
+    std::thread t([&] {
+      cpu_set_t one;
+      CPU_ZERO(&one);
+      CPU_SET(cpu, &one);
+      pinned = pthread_setaffinity_np(pthread_self(), sizeof one, &one) == 0;
+      if (pinned) r = measure(c, 1, repeats, min_seconds);
+    });
+    t.join();
+    if (pinned) out.emplace_back(cpu, r);
+  }
+  return out;
+}
+
+// The per-CPU rows (disks, N = 16384, the size where two threads share one cache's worth of
+// state) and what they bound: perfectly balanced threads without synchronisation give at most
+// 1 + slowest/fastest against one thread on the fastest CPU; two equal halves give
+// 2 slowest/fastest.
+void print_per_cpu(const Shape& s, long N, const fs::path& src, const fs::path& cache,
+                   const std::string& order, int repeats, double min_s, nlohmann::json& out) {
+  int k = 1;
+  while (1024L * k * k < N) ++k;
+  const std::string from =
+      tiled(base_state(s, 1024, src, cache), k, cache, fmt::format("{}-N1024", s.name), s, order);
+  const Config c = config_for(s, N, 1e-4, from);
+  const auto rows = per_cpu(c, repeats, min_s);
+  if (rows.size() < 2) return;
+  double lo = rows[0].second.steps_per_s, hi = lo;
+  std::printf(
+      "\nOne thread pinned to each CPU in turn (%s, alpha %g, phi %g, N = %ld, rate 1e-4):\n\n"
+      "| CPU | Heun steps/s | ns per particle-step |\n|---|---|---|\n",
+      s.name, s.alpha, s.phi, N);
+  for (const auto& [cpu, r] : rows) {
+    std::printf("| %d | %.0f | %.1f |\n", cpu, r.steps_per_s, r.ns_per_particle_step);
+    lo = std::min(lo, r.steps_per_s), hi = std::max(hi, r.steps_per_s);
+    out.push_back({{"system", s.name},
+                   {"alpha", s.alpha},
+                   {"phi", s.phi},
+                   {"N", N},
+                   {"threads", 1},
+                   {"rate", 1e-4},
+                   {"cpu", cpu},
+                   {"steps_per_second", r.steps_per_s},
+                   {"ns_per_particle_step", r.ns_per_particle_step},
+                   {"repeats", repeats}});
+  }
+  std::printf("\nSlowest/fastest %.2f: against one thread on the fastest CPU, two threads can give "
+              "at most %.2fx perfectly balanced and %.2fx in two equal halves, before any "
+              "synchronisation.\n",
+              lo / hi, 1.0 + lo / hi, 2.0 * lo / hi);
+}
+
 } // namespace
 
 int main(int argc, char** argv) {
-  bool quick = false;
+  bool quick = false, cpus_only = false;
   std::string json_out = "bench-runs.json", only_shape, order = "rows";
   long only_n = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick")
       quick = true;
+    else if (a == "--per-cpu")
+      cpus_only = true;
     else if (a == "--json" && i + 1 < argc)
       json_out = argv[++i];
     else if (a == "--shape" && i + 1 < argc)
@@ -217,8 +287,9 @@ int main(int argc, char** argv) {
              (std::string(argv[i + 1]) == "rows" || std::string(argv[i + 1]) == "shuffled"))
       order = argv[++i];
     else {
-      std::fprintf(stderr, "usage: shearjam_bench_runs [--quick] [--json FILE] [--shape NAME] [--N N] "
-                           "[--order rows|shuffled]\n");
+      std::fprintf(stderr,
+                   "usage: shearjam_bench_runs [--quick] [--per-cpu] [--json FILE] [--shape NAME] "
+                   "[--N N] [--order rows|shuffled]\n");
       return 2;
     }
   }
@@ -235,8 +306,20 @@ int main(int argc, char** argv) {
     double rate;
   };
   std::vector<Row> rows;
+  // --N outside the table's sizes (256 or 1024 k^2, e.g. 25600: the scaling between the table's
+  // rows) measures that size alone
+  std::vector<long> table_sizes = sizes;
+  if (only_n > 0 && std::find(sizes.begin(), sizes.end(), only_n) == sizes.end()) {
+    long k = 1;
+    while (1024L * k * k < only_n) ++k;
+    if (only_n != 256 && only_n != 1024L * k * k) {
+      std::fprintf(stderr, "bench: --N must be 256 or 1024 k^2 (got %ld)\n", only_n);
+      return 2;
+    }
+    table_sizes = {only_n};
+  }
   for (const Shape* s : {&kShapes[0], &kShapes[1]})
-    for (long N : sizes)
+    for (long N : table_sizes)
       for (int t : {1, 2})
         if (t <= cores || t == 1) rows.push_back({s, N, t, 1e-4});
   for (const Shape& s : kShapes)
@@ -247,11 +330,12 @@ int main(int argc, char** argv) {
         rows.push_back({&s, 1024, t, 1e-4});
     }
   nlohmann::json out = nlohmann::json::array();
-  std::printf("| system | N | threads | rate | Heun steps/s | ns per particle-step | speed-up "
-              "| two runs side by side | pairs/particle | steps/rebuild |\n"
-              "|---|---|---|---|---|---|---|---|---|---|\n");
+  if (!cpus_only)
+    std::printf("| system | N | threads | rate | Heun steps/s | ns per particle-step | speed-up "
+                "| two runs side by side | pairs/particle | steps/rebuild |\n"
+                "|---|---|---|---|---|---|---|---|---|---|\n");
   double serial = 0.0;
-  for (const Row& r : rows) {
+  for (const Row& r : cpus_only ? std::vector<Row>{} : rows) {
     // --shape / --N: one family of rows only (A/B of one size, profiles)
     if ((!only_shape.empty() && only_shape != r.shape->name) || (only_n > 0 && only_n != r.N))
       continue;
@@ -283,8 +367,8 @@ int main(int argc, char** argv) {
                    {"steps_per_second", m.steps_per_s},
                    {"ns_per_particle_step", m.ns_per_particle_step},
                    {"pairs_per_particle", m.pairs_per_particle},
-                   {"steps_per_rebuild", m.rebuilds > 0 ? nlohmann::json(m.steps_per_rebuild)
-                                                        : nlohmann::json(nullptr)},
+                   {"steps_per_rebuild",
+                    m.rebuilds > 0 ? nlohmann::json(m.steps_per_rebuild) : nlohmann::json(nullptr)},
                    {"steps_timed", m.steps_timed},
                    {"rebuilds_timed", m.rebuilds},
                    {"bytes_per_particle", m.bytes_per_particle},
@@ -292,6 +376,9 @@ int main(int argc, char** argv) {
                     r.threads == 2 ? nlohmann::json(pair) : nlohmann::json(nullptr)},
                    {"repeats", repeats}});
   }
+  // (--per-cpu: this section alone)
+  if ((cpus_only || (only_shape.empty() && only_n == 0)) && cores >= 2)
+    print_per_cpu(kShapes[0], 16384, src, cache, order, repeats, min_s, out);
   std::ofstream(json_out) << out.dump(1) << "\n";
   return 0;
 }
