@@ -160,6 +160,40 @@ void run_share(std::size_t t, std::size_t T, const Particles& p, ImageBox b, For
   }
 }
 
+// T > 1 threads: each its share, then (if any group is across threads) those groups after one
+// barrier and the blocks that waited for them.
+void run_team(std::size_t T, bool across, const Particles& p, ImageBox b, ForceField& f,
+              const ChunkPass* then) {
+  const BlockSplit& s = f.split;
+  const std::size_t n = p.size(), B = s.blocks, G = s.groups();
+#pragma omp parallel num_threads(static_cast<int>(T))
+  {
+    // (a team smaller than asked for, e.g. inside another parallel region: thread 0 runs every
+    // share, so the work and its order stay those of T threads)
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
+    const auto me = static_cast<std::size_t>(omp_get_thread_num());
+    if (team == T) {
+      run_share(me, T, p, b, f, then);
+    } else if (me == 0) {
+      for (std::size_t t = 0; t < T; ++t) run_share(t, T, p, b, f, then);
+    }
+    if (across) {
+#pragma omp barrier
+      // the groups across threads: no two share a slot, so any thread, any order
+#pragma omp for schedule(dynamic, 1)
+      for (std::size_t g = 0; g < G; ++g)
+        if (across_threads(s, g, T)) run_group(g, p, b, f);
+      // then the blocks that waited for them, each on the thread that ran it
+      for (std::size_t t = 0; t < T; ++t) {
+        if (team == T && t != me) continue;
+        if (team != T && me != 0) break;
+        for (std::size_t q = first_block(t, T, B); q < first_block(t + 1, T, B); ++q)
+          if (!inner(s, q, T)) finish_block(q, n, f, then);
+      }
+    }
+  }
+}
+
 } // namespace
 
 bool uses_blocks(const ForceField& f, std::size_t n) {
@@ -187,32 +221,10 @@ void compute_forces_blocks(const Particles& p, const Box& box, const NeighborLis
   // groups across threads (none on one thread): the same answer on every thread of the team
   bool across = false;
   for (std::size_t g = 0; g < G && !across; ++g) across = across_threads(s, g, T);
-#pragma omp parallel num_threads(static_cast<int>(T))
-  {
-    // (a team smaller than asked for, e.g. inside another parallel region: thread 0 runs every
-    // share, so the work and its order stay those of T threads)
-    const auto team = static_cast<std::size_t>(omp_get_num_threads());
-    const auto me = static_cast<std::size_t>(omp_get_thread_num());
-    if (team == T) {
-      run_share(me, T, p, b, f, then);
-    } else if (me == 0) {
-      for (std::size_t t = 0; t < T; ++t) run_share(t, T, p, b, f, then);
-    }
-    if (across) {
-#pragma omp barrier
-      // the groups across threads: no two share a slot, so any thread, any order
-#pragma omp for schedule(dynamic, 1)
-      for (std::size_t g = 0; g < G; ++g)
-        if (across_threads(s, g, T)) run_group(g, p, b, f);
-      // then the blocks that waited for them, each on the thread that ran it
-      for (std::size_t t = 0; t < T; ++t) {
-        if (team == T && t != me) continue;
-        if (team != T && me != 0) break;
-        for (std::size_t q = first_block(t, T, B); q < first_block(t + 1, T, B); ++q)
-          if (!inner(s, q, T)) finish_block(q, n, f, then);
-      }
-    }
-  }
+  if (T == 1) // the share alone, without a parallel region (docs/performance.md, session 15)
+    run_share(0, 1, p, b, f, then);
+  else
+    run_team(T, across, p, b, f, then);
   // blow-ups: counted over every task; the first one in task order (blocks, then groups)
   for (const ForceTotals& t : f.tally) {
     if (t.crossed > 0 && tot.crossed == 0) {
