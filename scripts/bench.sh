@@ -6,7 +6,8 @@
 # Run it on a quiet machine: other processes on the cores change every number. Beside each
 # two-thread row: two independent one-thread runs side by side (what the machine gives
 # perfectly parallel work); after the table, one thread pinned to each CPU in turn (how unequal
-# the cores are: a two-thread run waits for the slower). LAMMPS: the Debian package lammps (apt-get install lammps).
+# the cores are: a two-thread run waits for the slower). LAMMPS: the Debian package lammps
+# (apt-get install lammps).
 set -euo pipefail
 src="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="$(cd "${1:-$src/build}" && pwd)"

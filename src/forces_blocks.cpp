@@ -162,10 +162,12 @@ void run_share(std::size_t t, std::size_t T, const Particles& p, ImageBox b, For
 
 // T > 1 threads: each its share, then (if any group is across threads) those groups after one
 // barrier and the blocks that waited for them.
-void run_team(std::size_t T, bool across, const Particles& p, ImageBox b, ForceField& f,
-              const ChunkPass* then) {
+void run_team(std::size_t T, const Particles& p, ImageBox b, ForceField& f, const ChunkPass* then) {
   const BlockSplit& s = f.split;
   const std::size_t n = p.size(), B = s.blocks, G = s.groups();
+  // groups across threads: the same answer on every thread of the team
+  bool across = false;
+  for (std::size_t g = 0; g < G && !across; ++g) across = across_threads(s, g, T);
 #pragma omp parallel num_threads(static_cast<int>(T))
   {
     // (a team smaller than asked for, e.g. inside another parallel region: thread 0 runs every
@@ -218,13 +220,10 @@ void compute_forces_blocks(const Particles& p, const Box& box, const NeighborLis
   if (f.disks && f.disk_pack.size() != n) f.disk_pack.resize(n);
   const ImageBox b = box.image();
   const auto T = static_cast<std::size_t>(std::max(1, f.threads));
-  // groups across threads (none on one thread): the same answer on every thread of the team
-  bool across = false;
-  for (std::size_t g = 0; g < G && !across; ++g) across = across_threads(s, g, T);
   if (T == 1) // the share alone, without a parallel region (docs/performance.md, session 15)
     run_share(0, 1, p, b, f, then);
   else
-    run_team(T, across, p, b, f, then);
+    run_team(T, p, b, f, then);
   // blow-ups: counted over every task; the first one in task order (blocks, then groups)
   for (const ForceTotals& t : f.tally) {
     if (t.crossed > 0 && tot.crossed == 0) {
