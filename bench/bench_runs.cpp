@@ -134,6 +134,21 @@ std::string tiled(const std::string& base, int k, const fs::path& cache, const s
   return f.string();
 }
 
+// The side k of the k x k tiling of the N = 1024 state that gives N particles (k^2 1024 >= N).
+int tiles_for(long N) {
+  int k = 1;
+  while (1024L * k * k < N) ++k;
+  return k;
+}
+
+// The starting configuration of shape s at N: the steady state of 256 or 1024, or its tiling.
+std::string start_state(const Shape& s, long N, const fs::path& src, const fs::path& cache,
+                        const std::string& order) {
+  const std::string base = base_state(s, N == 256 ? 256 : 1024, src, cache);
+  if (N <= 1024) return base;
+  return tiled(base, tiles_for(N), cache, fmt::format("{}-N1024", s.name), s, order);
+}
+
 double resident_bytes() {
   std::ifstream statm("/proc/self/statm");
   long pages = 0, resident = 0;
@@ -233,11 +248,7 @@ std::vector<std::pair<int, Result>> per_cpu(const Config& c, int repeats, double
 // 2 slowest/fastest.
 void print_per_cpu(const Shape& s, long N, const fs::path& src, const fs::path& cache,
                    const std::string& order, int repeats, double min_s, nlohmann::json& out) {
-  int k = 1;
-  while (1024L * k * k < N) ++k;
-  const std::string from =
-      tiled(base_state(s, 1024, src, cache), k, cache, fmt::format("{}-N1024", s.name), s, order);
-  const Config c = config_for(s, N, 1e-4, from);
+  const Config c = config_for(s, N, 1e-4, start_state(s, N, src, cache, order));
   const auto rows = per_cpu(c, repeats, min_s);
   if (rows.size() < 2) return;
   double lo = rows[0].second.steps_per_s, hi = lo;
@@ -310,8 +321,7 @@ int main(int argc, char** argv) {
   // rows) measures that size alone
   std::vector<long> table_sizes = sizes;
   if (only_n > 0 && std::find(sizes.begin(), sizes.end(), only_n) == sizes.end()) {
-    long k = 1;
-    while (1024L * k * k < only_n) ++k;
+    const long k = tiles_for(only_n);
     if (only_n != 256 && only_n != 1024L * k * k) {
       std::fprintf(stderr, "bench: --N must be 256 or 1024 k^2 (got %ld)\n", only_n);
       return 2;
@@ -339,14 +349,8 @@ int main(int argc, char** argv) {
     // --shape / --N: one family of rows only (A/B of one size, profiles)
     if ((!only_shape.empty() && only_shape != r.shape->name) || (only_n > 0 && only_n != r.N))
       continue;
-    const long base_n = r.N == 256 ? 256 : 1024;
-    std::string from = base_state(*r.shape, base_n, src, cache);
-    if (r.N > 1024) {
-      int k = 1;
-      while (1024L * k * k < r.N) ++k;
-      from = tiled(from, k, cache, fmt::format("{}-N1024", r.shape->name), *r.shape, order);
-    }
-    const Config c = config_for(*r.shape, r.N, r.rate, from);
+    const Config c =
+        config_for(*r.shape, r.N, r.rate, start_state(*r.shape, r.N, src, cache, order));
     const Result m = measure(c, r.threads, repeats, min_s);
     if (r.threads == 1) serial = m.steps_per_s;
     // the ceiling beside each two-thread row, measured right after it
