@@ -220,7 +220,9 @@ void compute_forces_blocks(const Particles& p, const Box& box, const NeighborLis
   if (f.disks && f.disk_pack.size() != n) f.disk_pack.resize(n);
   const ImageBox b = box.image();
   const auto T = static_cast<std::size_t>(std::max(1, f.threads));
-  if (T == 1) // the share alone, without a parallel region (docs/performance.md, session 15)
+  // one thread: the share alone, without a parallel region, whose join libgomp ends with a
+  // system call (3-6% of a step at N = 16384 here: docs/performance.md, session 15)
+  if (T == 1)
     run_share(0, 1, p, b, f, then);
   else
     run_team(T, p, b, f, then);
