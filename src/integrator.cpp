@@ -56,22 +56,29 @@ SHEARJAM_MULTIVERSION void velocities_range(const Particles& p, const Mobility& 
   }
 }
 
-// Simple shear of disks (f.disks): what velocities_range<false> computes for them, without
-// the five arrays and the division that give exactly their constant angular velocity. For a
+// The angular velocity of every disk under simple shear at `rate` (compression: rate 0): for a
 // disk the torque is +0 (never written), so tau inv_a / I = +0, and c2 = 0 (ux, uy unset, x 0),
-// so f = 0.5 (1 - e 0) = 0.5: w = -rate 0.5 + 0 for every disk, the same bits.
+// so f = 0.5 (1 - e 0) = 0.5: w = -rate 0.5 + 0, what velocities_range<false> gives, the same
+// bits.
+double disk_spin(double rate) {
+  return -rate * drag_f_e(0.0, 0.0) + 0.0;
+}
+
+// Simple shear of disks (f.disks): what velocities_range<false> computes for them, without
+// the five arrays and the division that give exactly their constant angular velocity
+// (disk_spin), and without w when Spin is false (the caller turns the angles itself).
+template <bool Spin>
 SHEARJAM_MULTIVERSION void velocities_disks(const Particles& p, const Mobility& m,
                                             const ForceField& f, double rate, std::size_t b,
                                             std::size_t e_, double* __restrict vx,
                                             double* __restrict vy, double* __restrict w) {
-  const double *__restrict y = p.y.data(), *__restrict inv_area = m.inv_area.data(),
-               *__restrict fx = f.fx.data(), *__restrict fy = f.fy.data();
-  const double w0 = -rate * drag_f_e(0.0, 0.0) + 0.0;
+  const double* __restrict y = p.y.data(), * __restrict inv_area = m.inv_area.data(), * __restrict fx = f.fx.data(), * __restrict fy = f.fy.data();
+  const double w0 = disk_spin(rate);
   for (std::size_t i = b; i < e_; ++i) {
     const double inv_a = inv_area[i];
     vx[i] = rate * y[i] + fx[i] * inv_a;
     vy[i] = fy[i] * inv_a;
-    w[i] = w0;
+    if constexpr (Spin) w[i] = w0;
   }
 }
 
@@ -82,16 +89,15 @@ void velocities_chunk(const Particles& p, const Mobility& m, const ForceField& f
   if (pure_rate != 0.0)
     velocities_range<true>(p, m, f, pure_rate, b, e, vx, vy, w);
   else if (f.disks)
-    velocities_disks(p, m, f, rate, b, e, vx, vy, w);
+    velocities_disks<true>(p, m, f, rate, b, e, vx, vy, w);
   else
     velocities_range<false>(p, m, f, rate, b, e, vx, vy, w);
 }
 
 } // namespace
 
-void overdamped_velocities(const Particles& p, const Mobility& m, const ForceField& f,
-                           double rate, double* vx, double* vy, double* w, int threads,
-                           double pure_rate) {
+void overdamped_velocities(const Particles& p, const Mobility& m, const ForceField& f, double rate,
+                           double* vx, double* vy, double* w, int threads, double pure_rate) {
   for_chunks(p.size(), threads, [&](std::size_t b, std::size_t e) {
     velocities_chunk(p, m, f, rate, pure_rate, b, e, vx, vy, w);
   });
@@ -101,7 +107,7 @@ Heun::Heun(double dt, const Flow& flow, const Particles& p)
     : dt_(dt), flow_(flow), rate_scale_(flow_rate_scale(flow)), shear_(flow_is_shear(flow)),
       samples_(flow_samples(flow)),
       pure_rate_(std::holds_alternative<PureShear>(flow) ? std::get<PureShear>(flow).rate : 0.0),
-      mob_(p) {
+      disks_(all_disks(p)), mob_(p) {
   const std::size_t n = p.size();
   f_.resize(n);
   for (auto* v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_, &vx2_, &vy2_, &w2_}) v->assign(n, 0.0);
@@ -115,8 +121,7 @@ void Heun::check_crossed(std::int64_t n) const {
                n, strain_at(n));
 }
 
-double Heun::first_setup(Particles& p, Box& box, NeighborList& nl, std::int64_t n,
-                         Sample* sample) {
+double Heun::first_setup(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample) {
   if (p.size() != mob_.inv_area.size())
     throw std::invalid_argument("Heun: particles differ from those it was built for");
   if (!shear_) {
@@ -145,10 +150,19 @@ void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample
   // pass: by blocks each block is predicted as soon as its forces are final, while its data is
   // in cache, with no pass of its own over the particles (element-wise: the same bits)
   const double rate = first_setup(p, box, nl, n, sample);
-  const Second s = second_setup(p, box, nl, n);
+  Second s = second_setup(p, box, nl, n);
+  // Disks outside pure shear all turn at one rate and their angles enter no force: the angles
+  // skip the predictor, and the corrector turns them by h (w1 + w2) from the two rates alone.
+  // The same bits as the predictor and corrector on theta (lambda = 1: 1 q = q), without the
+  // arrays theta0, w1, w2 (about 80 B per particle-step less memory traffic).
+  s.spin = disks_ && pure_rate_ == 0.0;
+  s.w1 = disk_spin(rate);
   std::atomic<std::int64_t> moved{0};
   compute_forces_then(p, box, nl, f_, tot_, [&](std::size_t b, std::size_t e) {
-    velocities_chunk(p, mob_, f_, rate, pure_rate_, b, e, vx1_.data(), vy1_.data(), w1_.data());
+    if (s.spin)
+      velocities_disks<false>(p, mob_, f_, rate, b, e, vx1_.data(), vy1_.data(), nullptr);
+    else
+      velocities_chunk(p, mob_, f_, rate, pure_rate_, b, e, vx1_.data(), vy1_.data(), w1_.data());
     const std::int64_t m = predict(p, nl, s, b, e);
     if (m > 0) moved.fetch_add(m, std::memory_order_relaxed);
   });
@@ -224,6 +238,21 @@ SHEARJAM_MULTIVERSION std::size_t correct_scaled(std::size_t n, double h, double
   return nonfinite;
 }
 
+// The corrector of angles that all turn at w1, then w2 (disks; never predicted, so q is still
+// q0): q = 1 q0 + h (1 w1 + w2) of correct_scaled, the same bits. Returns how many are not
+// finite.
+SHEARJAM_MULTIVERSION std::size_t turn_constant(std::size_t n, double h, double w1, double w2,
+                                                double* __restrict q) {
+  constexpr double kMax = std::numeric_limits<double>::max();
+  const double turn = h * (w1 + w2);
+  std::size_t nonfinite = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    q[i] = q[i] + turn;
+    nonfinite += !(std::abs(q[i]) <= kMax);
+  }
+  return nonfinite;
+}
+
 // How many particles are outside the primary cell [0, Lx) x [0, Ly).
 SHEARJAM_MULTIVERSION std::size_t count_outside(std::size_t n, double Lx, double Ly,
                                                 const double* __restrict x,
@@ -261,6 +290,7 @@ Heun::Second Heun::second_setup(const Particles& p, const Box& box, const Neighb
   // the list's validity test at the predicted state (what nl.update(p, b1, g1) would count in a
   // region of its own)
   s.test = nl.move_test(p, s.b1, s.g1);
+  s.test.disks = disks_;
   return s;
 }
 
@@ -268,7 +298,7 @@ std::int64_t Heun::predict(Particles& p, const NeighborList& nl, const Second& s
                            std::size_t e) {
   predict_scaled(e - b, dt_, s.lx, p.x.data() + b, x0_.data() + b, vx1_.data() + b);
   predict_scaled(e - b, dt_, s.ly, p.y.data() + b, y0_.data() + b, vy1_.data() + b);
-  predict_scaled(e - b, dt_, 1.0, p.theta.data() + b, th0_.data() + b, w1_.data() + b);
+  if (!s.spin) predict_scaled(e - b, dt_, 1.0, p.theta.data() + b, th0_.data() + b, w1_.data() + b);
   return s.test.ok ? nl.count_moved(s.test, p, b, e) : std::int64_t{0};
 }
 
@@ -279,8 +309,8 @@ void Heun::finish(Particles& p, Box& box, NeighborList& nl, std::int64_t n) {
   second_stage(p, box, nl, n, s, moved);
 }
 
-void Heun::second_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n,
-                        const Second& s, std::int64_t moved) {
+void Heun::second_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n, const Second& s,
+                        std::int64_t moved) {
   const double lx = s.lx, ly = s.ly, g1 = s.g1;
   box.Lx = s.b1.Lx;
   box.Ly = s.b1.Ly;
@@ -291,15 +321,20 @@ void Heun::second_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n
   // left the primary cell (exact integer counts, in any order).
   const double rate2 = shear_ ? rate_at(n + 1) : 0.0, h = 0.5 * dt_;
   std::atomic<std::int64_t> nonfinite{0}, outside{0};
+  const double w2 = disk_spin(rate2);
   compute_forces_then(p, box, nl, f_, tot_, [&](std::size_t b, std::size_t e) {
-    velocities_chunk(p, mob_, f_, rate2, pure_rate_, b, e, vx2_.data(), vy2_.data(), w2_.data());
+    if (s.spin)
+      velocities_disks<false>(p, mob_, f_, rate2, b, e, vx2_.data(), vy2_.data(), nullptr);
+    else
+      velocities_chunk(p, mob_, f_, rate2, pure_rate_, b, e, vx2_.data(), vy2_.data(), w2_.data());
     const std::size_t m = e - b;
-    std::size_t bad = correct_scaled(m, h, lx, p.x.data() + b, x0_.data() + b, vx1_.data() + b,
-                                     vx2_.data() + b);
-    bad += correct_scaled(m, h, ly, p.y.data() + b, y0_.data() + b, vy1_.data() + b,
-                          vy2_.data() + b);
-    bad += correct_scaled(m, h, 1.0, p.theta.data() + b, th0_.data() + b, w1_.data() + b,
-                          w2_.data() + b);
+    std::size_t bad =
+        correct_scaled(m, h, lx, p.x.data() + b, x0_.data() + b, vx1_.data() + b, vx2_.data() + b);
+    bad +=
+        correct_scaled(m, h, ly, p.y.data() + b, y0_.data() + b, vy1_.data() + b, vy2_.data() + b);
+    bad += s.spin ? turn_constant(m, h, s.w1, w2, p.theta.data() + b)
+                  : correct_scaled(m, h, 1.0, p.theta.data() + b, th0_.data() + b, w1_.data() + b,
+                                   w2_.data() + b);
     const std::size_t out = count_outside(m, box.Lx, box.Ly, p.x.data() + b, p.y.data() + b);
     if (bad > 0) nonfinite.fetch_add(static_cast<std::int64_t>(bad), std::memory_order_relaxed);
     if (out > 0) outside.fetch_add(static_cast<std::int64_t>(out), std::memory_order_relaxed);

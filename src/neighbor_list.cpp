@@ -33,14 +33,29 @@ SHEARJAM_MULTIVERSION std::int64_t count_over(std::size_t b, std::size_t e, doub
                                               const double* __restrict yr,
                                               const double* __restrict thr) {
   const double adg = std::abs(dg);
-  const double *__restrict x = p.x.data(), *__restrict y = p.y.data(),
-               *__restrict th = p.theta.data(), *__restrict a = p.a.data();
+  const double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict th = p.theta.data(), * __restrict a = p.a.data();
   std::int64_t over = 0;
   for (std::size_t i = b; i < e; ++i) {
     const double dx = x[i] - lx * xr[i] - dg * yr[i];
     const double dy = y[i] - ly * yr[i];
     const double eps = std::sqrt(dx * dx + dy * dy) + a[i] * (std::abs(th[i] - thr[i]) + adg);
     over += !(eps < thresh);
+  }
+  return over;
+}
+
+// count_over for disks (a = 0): eps = |d| + 0 (|dtheta| + |dgamma|) = |d| exactly for finite
+// angles, so the same count.
+SHEARJAM_MULTIVERSION std::int64_t count_over_disks(std::size_t b, std::size_t e, double lx,
+                                                    double ly, double dg, double thresh,
+                                                    const Particles& p, const double* __restrict xr,
+                                                    const double* __restrict yr) {
+  const double* __restrict x = p.x.data(), * __restrict y = p.y.data();
+  std::int64_t over = 0;
+  for (std::size_t i = b; i < e; ++i) {
+    const double dx = x[i] - lx * xr[i] - dg * yr[i];
+    const double dy = y[i] - ly * yr[i];
+    over += !(std::sqrt(dx * dx + dy * dy) < thresh);
   }
   return over;
 }
@@ -57,8 +72,8 @@ NeighborList::MoveTest NeighborList::sheared_test(double gamma_total) const {
 
 NeighborList::MoveTest NeighborList::scaled_test(const Particles& p, const Box& box) const {
   const double lx = box.Lx / Lx_ref_, ly = box.Ly / Ly_ref_;
-  const double shrink = lx == ly ? std::max(0.0, 1.0 - lx)
-                                 : std::max(std::abs(lx - 1.0), std::abs(ly - 1.0));
+  const double shrink =
+      lx == ly ? std::max(0.0, 1.0 - lx) : std::max(std::abs(lx - 1.0), std::abs(ly - 1.0));
   if (!(range_ > 0.0)) range_ = list_range(p); // constant for the particles: once per build
   // Valid when shrink range / lambda_min + 2 max_i eps_i < skin, i.e. every eps_i below:
   const double thresh = 0.5 * (skin_ - shrink * range_ / std::min(lx, ly));
@@ -68,12 +83,12 @@ NeighborList::MoveTest NeighborList::scaled_test(const Particles& p, const Box& 
 NeighborList::MoveTest NeighborList::move_test(const Particles& p, const Box& box,
                                                double gamma_total) const {
   if (!built_) return {false, 1.0, 1.0, 0.0, 0.0}; // nothing to count against: rebuild
-  return box.Lx == Lx_ref_ && box.Ly == Ly_ref_ ? sheared_test(gamma_total)
-                                                : scaled_test(p, box);
+  return box.Lx == Lx_ref_ && box.Ly == Ly_ref_ ? sheared_test(gamma_total) : scaled_test(p, box);
 }
 
 std::int64_t NeighborList::count_moved(const MoveTest& t, const Particles& p, std::size_t b,
                                        std::size_t e) const {
+  if (t.disks) return count_over_disks(b, e, t.lx, t.ly, t.dg, t.thresh, p, xr_.data(), yr_.data());
   return count_over(b, e, t.lx, t.ly, t.dg, t.thresh, p, xr_.data(), yr_.data(), thr_.data());
 }
 

@@ -88,9 +88,7 @@ public:
   // Total Lees-Edwards strain of the box after n steps: the run's strain plus the offset of a
   // configuration the run started from (0 for a random start). Sets box.gamma and the
   // neighbour-list bookkeeping.
-  double box_strain_at(std::int64_t n) const {
-    return gamma0_ + flow_shear_strain(flow_, n, dt_);
-  }
+  double box_strain_at(std::int64_t n) const { return gamma0_ + flow_shear_strain(flow_, n, dt_); }
   void set_box_strain_origin(double gamma0) { gamma0_ = gamma0; }
   double box_strain_origin() const { return gamma0_; }
   // Side of the (square) box at step 0, needed by flows that deform the box, and the sides after
@@ -113,10 +111,14 @@ public:
 private:
   // What the predictor and the second stage of step n need: the box after the step, its
   // change over the step (box units), and the list's validity test at the predicted state.
+  // spin: the disks' angles skip the predictor and turn at w1 then the second stage's rate
+  // (step() only; the angles do not enter a disk's forces).
   struct Second {
     Box b1;
     double lx, ly, g1;
     NeighborList::MoveTest test;
+    bool spin = false;
+    double w1 = 0.0;
   };
   // The first stage's setup (box sides, offset, list); returns the host shear rate.
   double first_setup(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample);
@@ -136,10 +138,11 @@ private:
   Flow flow_;
   double rate_scale_; // normalises the sampled rotation rate (flow_rate_scale)
   double gamma0_ = 0.0;
-  double L0_ = 0.0; // box side at step 0 (compression)
-  bool shear_;      // flow_is_shear(flow_): Lees-Edwards, fixed box
-  bool samples_;    // flow_samples(flow_)
+  double L0_ = 0.0;  // box side at step 0 (compression)
+  bool shear_;       // flow_is_shear(flow_): Lees-Edwards, fixed box
+  bool samples_;     // flow_samples(flow_)
   double pure_rate_; // eps_dot of pure shear, else 0
+  bool disks_;       // every particle is a disk (alpha = 0), like mob_ fixed at construction
   int threads_ = 1;
   Mobility mob_;
   ForceField f_;

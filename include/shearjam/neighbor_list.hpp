@@ -35,7 +35,8 @@ public:
   bool valid(const Particles& p, double gamma_total) const;
 
   // Rebuilds the list for the current state (O(N) with cells; a side too short for 3 cells is
-  // one row of cells; O(N^2) only for boxes too small for 3 cells along either side). The box must be at its current Lees-Edwards offset.
+  // one row of cells; O(N^2) only for boxes too small for 3 cells along either side). The box must
+  // be at its current Lees-Edwards offset.
   void build(const Particles& p, const Box& box, double gamma_total);
 
   // Shift the stored reference position of particle i by the same lattice vector the caller
@@ -48,8 +49,8 @@ public:
 
   // Ensures validity, rebuilding if needed; returns true if it rebuilt.
   bool update(const Particles& p, const Box& box, double gamma_total) {
-    if (built_ && (box.Lx == Lx_ref_ && box.Ly == Ly_ref_ ? valid(p, gamma_total)
-                                                          : valid_scaled(p, box)))
+    if (built_ &&
+        (box.Lx == Lx_ref_ && box.Ly == Ly_ref_ ? valid(p, gamma_total) : valid_scaled(p, box)))
       return false;
     build(p, box, gamma_total);
     return true;
@@ -62,9 +63,13 @@ public:
   // counts the particles of [b, e) over its threshold, and update_counted rebuilds when the
   // list was not built, the test is not ok, or any particle was counted. The same decisions
   // as update(), to the bit.
+  // disks: set by a caller that knows every particle is a disk (a = 0), whose angles then drop
+  // out of the count exactly (0 times a finite change is 0), so it reads no angle: the same
+  // count with three arrays fewer.
   struct MoveTest {
     bool ok;
     double lx, ly, dg, thresh;
+    bool disks = false;
   };
   MoveTest move_test(const Particles& p, const Box& box, double gamma_total) const;
   std::int64_t count_moved(const MoveTest& t, const Particles& p, std::size_t b,
@@ -136,11 +141,11 @@ private:
   double gamma_ref_ = 0.0;
   double Lx_ref_ = 0.0, Ly_ref_ = 0.0; // box sides at build
   mutable double range_ = -1.0;        // list_range of the particles, cached by valid_scaled
-  double dmax_ = 0.0;                 // largest R_i + R_j
-  std::vector<double> xr_, yr_, thr_; // reference state at build
+  double dmax_ = 0.0;                  // largest R_i + R_j
+  std::vector<double> xr_, yr_, thr_;  // reference state at build
   std::vector<std::int32_t> start_, nbr_;
   std::vector<std::int32_t> first_; // derived from start_ (not checkpointed)
-  std::uint64_t generation_ = 0;     // derived (not checkpointed)
+  std::uint64_t generation_ = 0;    // derived (not checkpointed)
   // cell-list scratch (kept to avoid allocation on rebuild)
   std::vector<std::int32_t> cell_head_, cell_next_, cell_of_;
   std::vector<double> ux_, uy_;

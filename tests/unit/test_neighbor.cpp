@@ -270,10 +270,11 @@ TEST(ForcePaths, PassAfterForcesSeesFinalForcesOnce) {
 // update() in two halves (move_test, count_moved over chunks, update_counted) takes the same
 // decision as update() at every step: under shear (the strain growing, the offset at the state's)
 // and with the box sides changing (valid_scaled's test), from an unbuilt list, with rebuilds
-// on the way.
+// on the way; for disks also with the test's disks flag (count_moved then reads no angle).
 TEST(NeighborList, UpdateInTwoHalvesDecidesAsUpdate) {
-  for (bool scaled : {false, true}) {
-    System s = testing_support::sheared(512, 2.0, 0.80, 1e-3, 100);
+  for (int variant : {0, 1, 2, 3}) {
+    const bool scaled = variant % 2 == 1, disks = variant >= 2;
+    System s = testing_support::sheared(512, disks ? 0.0 : 2.0, 0.80, 1e-3, 100);
     Particles& p = s.particles;
     Box box = s.box;
     NeighborList whole(0.3), halves(0.3);
@@ -289,17 +290,19 @@ TEST(NeighborList, UpdateInTwoHalvesDecidesAsUpdate) {
         p.theta[i] += 1e-3 * std::sin(static_cast<double>(i));
       }
       const bool a = whole.update(p, box, g);
-      const NeighborList::MoveTest t = halves.move_test(p, box, g);
+      NeighborList::MoveTest t = halves.move_test(p, box, g);
+      t.disks = disks;
       std::int64_t moved = 0;
       for (std::size_t b = 0; b < p.size(); b += 100)
         moved += t.ok ? halves.count_moved(t, p, b, std::min(p.size(), b + 100)) : 0;
       const bool b = halves.update_counted(p, box, g, t, moved);
-      EXPECT_EQ(a, b) << (scaled ? "scaled" : "sheared") << ", step " << k;
+      EXPECT_EQ(a, b) << (scaled ? "scaled" : "sheared") << (disks ? ", disks" : "") << ", step "
+                      << k;
       EXPECT_EQ(whole.builds(), halves.builds());
       EXPECT_EQ(whole.nbr(), halves.nbr());
       rebuilds += a;
     }
-    EXPECT_GT(rebuilds, 2u) << (scaled ? "scaled" : "sheared"); // the first build and more
+    EXPECT_GT(rebuilds, 2u) << variant; // the first build and more
     EXPECT_LT(rebuilds, 50u);
   }
 }
