@@ -72,7 +72,8 @@ SHEARJAM_MULTIVERSION void velocities_disks(const Particles& p, const Mobility& 
                                             const ForceField& f, double rate, std::size_t b,
                                             std::size_t e_, double* __restrict vx,
                                             double* __restrict vy, double* __restrict w) {
-  const double* __restrict y = p.y.data(), * __restrict inv_area = m.inv_area.data(), * __restrict fx = f.fx.data(), * __restrict fy = f.fy.data();
+  const double *__restrict y = p.y.data(), *__restrict inv_area = m.inv_area.data(),
+               *__restrict fx = f.fx.data(), *__restrict fy = f.fy.data();
   const double w0 = disk_spin(rate);
   for (std::size_t i = b; i < e_; ++i) {
     const double inv_a = inv_area[i];
@@ -154,7 +155,7 @@ void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample
   // Disks outside pure shear all turn at one rate and their angles enter no force: the angles
   // skip the predictor, and the corrector turns them by h (w1 + w2) from the two rates alone.
   // The same bits as the predictor and corrector on theta (lambda = 1: 1 q = q), without the
-  // arrays theta0, w1, w2 (about 80 B per particle-step less memory traffic).
+  // arrays theta0, w1, w2 (+6% for disks at N = 16384: docs/performance.md, session 16).
   s.spin = disks_ && pure_rate_ == 0.0;
   s.w1 = disk_spin(rate);
   std::atomic<std::int64_t> moved{0};

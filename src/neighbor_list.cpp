@@ -33,7 +33,8 @@ SHEARJAM_MULTIVERSION std::int64_t count_over(std::size_t b, std::size_t e, doub
                                               const double* __restrict yr,
                                               const double* __restrict thr) {
   const double adg = std::abs(dg);
-  const double* __restrict x = p.x.data(), * __restrict y = p.y.data(), * __restrict th = p.theta.data(), * __restrict a = p.a.data();
+  const double *__restrict x = p.x.data(), *__restrict y = p.y.data(),
+               *__restrict th = p.theta.data(), *__restrict a = p.a.data();
   std::int64_t over = 0;
   for (std::size_t i = b; i < e; ++i) {
     const double dx = x[i] - lx * xr[i] - dg * yr[i];
@@ -50,7 +51,7 @@ SHEARJAM_MULTIVERSION std::int64_t count_over_disks(std::size_t b, std::size_t e
                                                     double ly, double dg, double thresh,
                                                     const Particles& p, const double* __restrict xr,
                                                     const double* __restrict yr) {
-  const double* __restrict x = p.x.data(), * __restrict y = p.y.data();
+  const double *__restrict x = p.x.data(), *__restrict y = p.y.data();
   std::int64_t over = 0;
   for (std::size_t i = b; i < e; ++i) {
     const double dx = x[i] - lx * xr[i] - dg * yr[i];

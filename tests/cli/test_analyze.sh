@@ -84,7 +84,8 @@ set +e; "$SHEARJAM" analyze runs --out out2 --config bad.toml 2> err.txt; rc=$?;
 [ $rc -eq 2 ] && grep -q 'scaling.order must be in 0..8' err.txt || fail "bad config: $rc $(cat err.txt)"
 # runs at two time steps of one (alpha, N) are combined, with a warning
 mkdir -p dtmix/a dtmix/b
-first=$(find runs -name summary.json | sort | head -1)
+# (sed reads all of sort's output; head -1 may exit first, and pipefail then ends the script silently)
+first=$(find runs -name summary.json | sort | sed -n 1p)
 cp "$first" dtmix/a/summary.json
 $py -c "import json, sys; s = json.load(open(sys.argv[1])); s['config'].setdefault('integrator', {})['dt'] = 0.04; json.dump(s, open('dtmix/b/summary.json', 'w'))" "$first"
 "$SHEARJAM" analyze dtmix --out dtout --no-figures > /dev/null 2> err.txt || fail "analyze dtmix: $(cat err.txt)"
