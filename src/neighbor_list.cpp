@@ -26,7 +26,9 @@ namespace {
 // vectorises (a max reduction does not without -ffinite-math-only). Sheared box (strain dg
 // since the build, lx = ly = 1): eps_i = |r_i - r_ref,i - dg y_ref,i x| + a_i (|dtheta_i| + |dg|);
 // box scaled by (lx, ly), dg = 0: eps_i = |r_i - Lambda r_ref,i| + a_i |dtheta_i| (the factors
-// 1 and the zero change no bit of the sheared case).
+// 1 and the zero change no bit of the sheared case). Spines = false: every particle is a disk
+// (a = 0), and a_i (...) = 0 exactly for finite angles, so the same count without reading them.
+template <bool Spines>
 SHEARJAM_MULTIVERSION std::int64_t count_over(std::size_t b, std::size_t e, double lx, double ly,
                                               double dg, double thresh, const Particles& p,
                                               const double* __restrict xr,
@@ -39,24 +41,9 @@ SHEARJAM_MULTIVERSION std::int64_t count_over(std::size_t b, std::size_t e, doub
   for (std::size_t i = b; i < e; ++i) {
     const double dx = x[i] - lx * xr[i] - dg * yr[i];
     const double dy = y[i] - ly * yr[i];
-    const double eps = std::sqrt(dx * dx + dy * dy) + a[i] * (std::abs(th[i] - thr[i]) + adg);
+    double eps = std::sqrt(dx * dx + dy * dy);
+    if constexpr (Spines) eps = eps + a[i] * (std::abs(th[i] - thr[i]) + adg);
     over += !(eps < thresh);
-  }
-  return over;
-}
-
-// count_over for disks (a = 0): eps = |d| + 0 (|dtheta| + |dgamma|) = |d| exactly for finite
-// angles, so the same count.
-SHEARJAM_MULTIVERSION std::int64_t count_over_disks(std::size_t b, std::size_t e, double lx,
-                                                    double ly, double dg, double thresh,
-                                                    const Particles& p, const double* __restrict xr,
-                                                    const double* __restrict yr) {
-  const double *__restrict x = p.x.data(), *__restrict y = p.y.data();
-  std::int64_t over = 0;
-  for (std::size_t i = b; i < e; ++i) {
-    const double dx = x[i] - lx * xr[i] - dg * yr[i];
-    const double dy = y[i] - ly * yr[i];
-    over += !(std::sqrt(dx * dx + dy * dy) < thresh);
   }
   return over;
 }
@@ -89,8 +76,9 @@ NeighborList::MoveTest NeighborList::move_test(const Particles& p, const Box& bo
 
 std::int64_t NeighborList::count_moved(const MoveTest& t, const Particles& p, std::size_t b,
                                        std::size_t e) const {
-  if (t.disks) return count_over_disks(b, e, t.lx, t.ly, t.dg, t.thresh, p, xr_.data(), yr_.data());
-  return count_over(b, e, t.lx, t.ly, t.dg, t.thresh, p, xr_.data(), yr_.data(), thr_.data());
+  if (t.disks)
+    return count_over<false>(b, e, t.lx, t.ly, t.dg, t.thresh, p, xr_.data(), yr_.data(), nullptr);
+  return count_over<true>(b, e, t.lx, t.ly, t.dg, t.thresh, p, xr_.data(), yr_.data(), thr_.data());
 }
 
 bool NeighborList::passes(const MoveTest& t, const Particles& p) const {
