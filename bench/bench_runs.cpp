@@ -11,13 +11,18 @@
 //  - N > 1024: k x k periodic copies of the N = 1024 state (an exact Lees-Edwards tiling: copy
 //    (m, n) sits at (x + m L + n gamma L, y + n L) in the box of side k L with the same
 //    offset), numbered as a long run of that size keeps its particles: shuffled within each
-//    species below kRowOrderMin, along rows above (order_by_rows; System renumbers every 4th
+//    species below kRowOrderMin, by blocks above (order_by_blocks; System renumbers every 4th
 //    rebuild, reorder.hpp), so the benchmark pays the memory traffic a real run pays.
-//    --order shuffled measures the scrambled numbering (docs/performance.md).
+//    --order rows measures the rows order of 0.2.6-0.3.5, --order shuffled the scrambled
+//    numbering (docs/performance.md).
 // Beside each two-thread row: two independent one-thread runs side by side (side_by_side), the
 // speed-up this machine gives perfectly parallel work with the same code. After the table: one
 // thread pinned to each CPU in turn (disks, N = 16384), how unequal the cores are (--per-cpu:
-// that alone); --N with a size outside the table (256 or 1024 k^2) measures that size alone.
+// that alone); --N with a size outside the table (256 or 1024 k^2) measures that size alone;
+// --threads T keeps the rows of T threads only; --phi PHI puts every shape at that packing
+// fraction, sheared here from its random start (0.05: about 0.1 listed pairs per particle, so a
+// step costs its per-particle passes and the list alone: what the passes cost as N grows,
+// docs/performance.md, session 17).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -34,9 +39,11 @@
 #include <unistd.h>
 #include <vector>
 
+#include "shearjam/block_split.hpp"
 #include "shearjam/gsd.hpp"
 #include "shearjam/init.hpp"
 #include "shearjam/parallel.hpp"
+#include "shearjam/reorder.hpp"
 #include "shearjam/simulation.hpp"
 
 using namespace shearjam;
@@ -77,7 +84,7 @@ void save(const System& s, const std::string& path) {
 std::string base_state(const Shape& s, long N, const fs::path& src, const fs::path& cache) {
   const char* study = N == 256 ? s.study_n256 : s.study_n1024;
   if (study && fs::exists(src / study)) return (src / study).string();
-  const fs::path f = cache / fmt::format("{}-N{}.gsd", s.name, N);
+  const fs::path f = cache / fmt::format("{}-phi{}-N{}.gsd", s.name, s.phi, N);
   if (fs::exists(f)) return f.string();
   std::fprintf(stderr, "bench: shearing %s N = %ld from its random start (cached in %s)\n", s.name,
                N, f.c_str());
@@ -95,10 +102,10 @@ std::string base_state(const Shape& s, long N, const fs::path& src, const fs::pa
 }
 
 // k x k Lees-Edwards copies of a frame, each species shuffled (seeded: the same every time),
-// then, from kRowOrderMin particles, numbered by `order`: "rows" (order_by_rows: the order a
-// random start has and a long run keeps, System renumbering along rows, reorder.hpp; the
-// default) or "shuffled" (left shuffled: the order a long run without renumbering drifts
-// towards).
+// then, from kRowOrderMin particles, numbered by `order`: "blocks" (order_by_blocks: the order a
+// random start has and a long run keeps, System renumbering, reorder.hpp; the default), "rows"
+// (order_by_rows across the whole box, the order of 0.2.6-0.3.5) or "shuffled" (left shuffled:
+// the order a long run without renumbering drifts towards).
 std::string tiled(const std::string& base, int k, const fs::path& cache, const std::string& tag,
                   const Shape& shape, const std::string& order) {
   const fs::path f = cache / fmt::format("{}-x{}-v3-{}.gsd", tag, k, order);
@@ -127,7 +134,9 @@ std::string tiled(const std::string& base, int k, const fs::path& cache, const s
   if (static_cast<std::int64_t>(n) >= kRowOrderMin) {
     Particles p = make_bidisperse(n, shape.alpha, 1.4);
     p.x = t.x, p.y = t.y, p.theta = t.theta;
-    if (order == "rows") order_by_rows(p, NeighborList(default_skin(shape.alpha)).list_range(p));
+    const double h = NeighborList(default_skin(shape.alpha)).list_range(p);
+    if (order == "blocks") order_by_blocks(p, h, kBlockParticles / 2);
+    if (order == "rows") order_by_rows(p, h);
     t.x = p.x, t.y = p.y, t.theta = p.theta;
   }
   write_gsd_snapshot(f.string(), t);
@@ -146,7 +155,7 @@ std::string start_state(const Shape& s, long N, const fs::path& src, const fs::p
                         const std::string& order) {
   const std::string base = base_state(s, N == 256 ? 256 : 1024, src, cache);
   if (N <= 1024) return base;
-  return tiled(base, tiles_for(N), cache, fmt::format("{}-N1024", s.name), s, order);
+  return tiled(base, tiles_for(N), cache, fmt::format("{}-phi{}-N1024", s.name, s.phi), s, order);
 }
 
 double resident_bytes() {
@@ -280,8 +289,10 @@ void print_per_cpu(const Shape& s, long N, const fs::path& src, const fs::path& 
 
 int main(int argc, char** argv) {
   bool quick = false, cpus_only = false;
-  std::string json_out = "bench-runs.json", only_shape, order = "rows";
+  std::string json_out = "bench-runs.json", only_shape, order = "blocks";
   long only_n = 0;
+  double phi = 0.0;
+  int only_threads = 0;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     if (a == "--quick")
@@ -294,13 +305,19 @@ int main(int argc, char** argv) {
       only_shape = argv[++i];
     else if (a == "--N" && i + 1 < argc)
       only_n = std::atol(argv[++i]);
+    else if (a == "--threads" && i + 1 < argc && std::atoi(argv[i + 1]) > 0)
+      only_threads = std::atoi(argv[++i]);
+    else if (a == "--phi" && i + 1 < argc && std::atof(argv[i + 1]) > 0.0 &&
+             std::atof(argv[i + 1]) < 1.0)
+      phi = std::atof(argv[++i]);
     else if (a == "--order" && i + 1 < argc &&
-             (std::string(argv[i + 1]) == "rows" || std::string(argv[i + 1]) == "shuffled"))
+             (std::string(argv[i + 1]) == "blocks" || std::string(argv[i + 1]) == "rows" ||
+              std::string(argv[i + 1]) == "shuffled"))
       order = argv[++i];
     else {
       std::fprintf(stderr,
                    "usage: shearjam_bench_runs [--quick] [--per-cpu] [--json FILE] [--shape NAME] "
-                   "[--N N] [--order rows|shuffled]\n");
+                   "[--N N] [--threads T] [--phi PHI in (0, 1)] [--order blocks|rows|shuffled]\n");
       return 2;
     }
   }
@@ -316,6 +333,11 @@ int main(int argc, char** argv) {
     int threads;
     double rate;
   };
+  // --phi: every shape at that packing fraction, sheared here from its random start (e.g. 0.05:
+  // nearly no pairs, so a step costs its per-particle passes and the list alone)
+  std::vector<Shape> shapes(std::begin(kShapes), std::end(kShapes));
+  if (phi > 0.0)
+    for (Shape& s : shapes) s.phi = phi, s.study_n256 = s.study_n1024 = nullptr;
   std::vector<Row> rows;
   // --N outside the table's sizes (256 or 1024 k^2, e.g. 25600: the scaling between the table's
   // rows) measures that size alone
@@ -328,11 +350,11 @@ int main(int argc, char** argv) {
     }
     table_sizes = {only_n};
   }
-  for (const Shape* s : {&kShapes[0], &kShapes[1]})
+  for (const Shape* s : {&shapes[0], &shapes[1]})
     for (long N : table_sizes)
       for (int t : {1, 2})
         if (t <= cores || t == 1) rows.push_back({s, N, t, 1e-4});
-  for (const Shape& s : kShapes)
+  for (const Shape& s : shapes)
     for (int t : {1, 2}) {
       if (s.alpha == 0.0 || s.alpha == 4.0)
         rows.push_back({&s, 1024, t, 1e-6});
@@ -347,7 +369,8 @@ int main(int argc, char** argv) {
   double serial = 0.0;
   for (const Row& r : cpus_only ? std::vector<Row>{} : rows) {
     // --shape / --N: one family of rows only (A/B of one size, profiles)
-    if ((!only_shape.empty() && only_shape != r.shape->name) || (only_n > 0 && only_n != r.N))
+    if ((!only_shape.empty() && only_shape != r.shape->name) || (only_n > 0 && only_n != r.N) ||
+        (only_threads > 0 && only_threads != r.threads))
       continue;
     const Config c =
         config_for(*r.shape, r.N, r.rate, start_state(*r.shape, r.N, src, cache, order));
@@ -382,7 +405,7 @@ int main(int argc, char** argv) {
   }
   // (--per-cpu: this section alone)
   if ((cpus_only || (only_shape.empty() && only_n == 0)) && cores >= 2)
-    print_per_cpu(kShapes[0], 16384, src, cache, order, repeats, min_s, out);
+    print_per_cpu(shapes[0], 16384, src, cache, order, repeats, min_s, out);
   std::ofstream(json_out) << out.dump(1) << "\n";
   return 0;
 }

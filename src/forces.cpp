@@ -172,7 +172,7 @@ bool all_disks(const Particles& p) { return count_nonzero(p.a.data(), p.size()) 
 
 void spine_directions(const Particles& p, ForceField& f) {
   const std::size_t n = p.size();
-  f.disks = all_disks(p);
+  f.disks = field_disks(f, p);
   if (f.disks) return; // disks: orientation enters neither forces nor drag
   sin_cos_array(p.theta.data(), f.uy.data(), f.ux.data(), n);
 }

@@ -206,7 +206,7 @@ void compute_forces_blocks(const Particles& p, const Box& box, const NeighborLis
                            ForceField& f, ForceTotals& tot, const ChunkPass* then) {
   tot = ForceTotals{};
   const std::size_t n = p.size();
-  f.disks = all_disks(p);
+  f.disks = field_disks(f, p);
   if (f.split.generation != nl.generation() || f.split.n != n ||
       f.split.tasks_per_block * kParticleChunk != f.block_particles)
     split_pairs(nl, n, f.block_particles, f.split); // at list rebuilds only

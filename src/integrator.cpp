@@ -111,6 +111,7 @@ Heun::Heun(double dt, const Flow& flow, const Particles& p)
       disks_(all_disks(p)), mob_(p) {
   const std::size_t n = p.size();
   f_.resize(n);
+  f_.known_disks = disks_ ? 1 : 0; // the shapes are fixed, like mob_
   for (auto* v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_, &vx2_, &vy2_, &w2_}) v->assign(n, 0.0);
 }
 

@@ -4,7 +4,9 @@
 #include <cmath>
 #include <fmt/format.h>
 
+#include "shearjam/block_split.hpp"
 #include "shearjam/gsd.hpp"
+#include "shearjam/reorder.hpp"
 #include "shearjam/init.hpp"
 
 namespace shearjam {
@@ -102,7 +104,8 @@ System::System(const Config& c, double skin)
   heun.set_box_length_origin(box.Lx); // used by flows that deform the box
   if (c.init.from.empty()) {
     place_random(particles, box, static_cast<std::uint64_t>(c.system.seed), kPlacementGap);
-    if (c.system.N >= kRowOrderMin) order_by_rows(particles, nlist.list_range(particles));
+    if (c.system.N >= kRowOrderMin) // numbered as System::reorder numbers (reorder.hpp)
+      order_by_blocks(particles, nlist.list_range(particles), kBlockParticles / 2);
   } else
     init_from_file(c, particles, box, heun);
 }

@@ -41,6 +41,10 @@ struct ForceField {
   std::vector<double> fx, fy, tau; // elastic force (k_e/2R_s) and torque (k_e) on each particle
   std::vector<double> ux, uy;      // spine directions cos(theta), sin(theta); unset for disks
   bool disks = false;              // all particles are disks (alpha = 0)
+  // Set by an owner whose particles never change shape (Heun): all_disks of them, so that an
+  // evaluation does not count p.a again (-1: not known, counted at every evaluation; a pass
+  // over N, 3% of a dilute disk step at N = 262144).
+  int known_disks = -1;
   // Threads of the forces-only evaluations of large systems (forces_blocks.cpp: the same bits
   // for any count). From parallel_min particles on, and with more than one block of
   // block_particles, those evaluations go by blocks on every thread count, one included, so
@@ -76,6 +80,10 @@ bool uses_blocks(const ForceField& f, std::size_t n);
 
 // Whether every particle is a disk (alpha = 0): a vectorised count over p.a.
 bool all_disks(const Particles& p);
+// f.known_disks when set, else all_disks(p).
+inline bool field_disks(const ForceField& f, const Particles& p) {
+  return f.known_disks >= 0 ? f.known_disks == 1 : all_disks(p);
+}
 
 // Fills f.ux, f.uy (and f.disks) from p.theta. Called by compute_forces.
 void spine_directions(const Particles& p, ForceField& f);

@@ -30,8 +30,9 @@ class PlacementError : public std::runtime_error {
 void place_random(Particles& p, const Box& box, std::uint64_t seed, double min_gap,
                   std::int64_t max_tries = 1'000'000);
 
-// Random starts of at least this many particles are numbered along rows (order_by_rows): their
-// arrays no longer fit in a core's cache, and neighbours should sit near each other in memory.
+// Random starts of at least this many particles are numbered by blocks (order_by_blocks,
+// reorder.hpp; rows within a block): their arrays no longer fit in a core's cache, and
+// neighbours should sit near each other in memory.
 inline constexpr std::int64_t kRowOrderMin = 8192;
 
 // Renumbers the particles of each species (runs of equal shape) in the order of rows of height

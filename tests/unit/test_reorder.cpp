@@ -36,7 +36,8 @@ TEST(Renumber, PermutesWithinSpeciesAndBringsNeighboursClose) {
   EXPECT_EQ(p.a, before.a);
   std::vector<std::int32_t> sorted = p.tag;
   std::sort(sorted.begin(), sorted.end());
-  for (std::size_t k = 0; k < sorted.size(); ++k) ASSERT_EQ(sorted[k], static_cast<std::int32_t>(k));
+  for (std::size_t k = 0; k < sorted.size(); ++k)
+    ASSERT_EQ(sorted[k], static_cast<std::int32_t>(k));
   // Locality: the mean index distance of listed pairs within one species. The random start
   // numbers particles at random (about N/6 apart for N/2 per species); along rows it is about
   // the particles of one row of a species (measured 686 -> 44 for these 4096).
@@ -90,10 +91,65 @@ TEST(Renumber, RunsAgreeWithoutRenumbering) {
   ASSERT_FALSE(b.particles.tag.empty());
   EXPECT_TRUE(a.particles.tag.empty()); // 512 < kReorderMin
   EXPECT_GE(b.nlist.builds(), 2 * kReorderEvery);
-  const GsdFrame fa = make_frame(a.particles, a.box, 0, 0.0), fb = make_frame(b.particles, b.box, 0, 0.0);
+  const GsdFrame fa = make_frame(a.particles, a.box, 0, 0.0),
+                 fb = make_frame(b.particles, b.box, 0, 0.0);
   for (std::size_t i = 0; i < fa.x.size(); ++i) {
     EXPECT_NEAR(fb.x[i], fa.x[i], 1e-9) << i;
     EXPECT_NEAR(fb.y[i], fa.y[i], 1e-9) << i;
     EXPECT_NEAR(fb.theta[i], fa.theta[i], 1e-9) << i;
+  }
+}
+
+// The block order (reorder.hpp): each species cut into tiles of `tile` particles, bands of C
+// tiles by y, tiles by x within a band, rows within a tile; C the largest divisor of the tile
+// count not above half of it; fewer than four tiles are the rows order itself.
+TEST(OrderByBlocks, BandsOfTilesOfRows) {
+  EXPECT_EQ(block_columns(1), 1u);
+  EXPECT_EQ(block_columns(2), 1u);
+  EXPECT_EQ(block_columns(3), 1u);
+  EXPECT_EQ(block_columns(4), 2u);
+  EXPECT_EQ(block_columns(7), 1u);
+  EXPECT_EQ(block_columns(8), 4u);
+  EXPECT_EQ(block_columns(9), 3u);
+  EXPECT_EQ(block_columns(32), 16u);
+  Particles p = make_bidisperse(800, 2.0, 1.4); // two species of 400
+  std::mt19937_64 rng(11);
+  std::uniform_real_distribution<double> u(0.0, 40.0);
+  for (std::size_t i = 0; i < p.size(); ++i) p.x[i] = u(rng), p.y[i] = u(rng), p.theta[i] = u(rng);
+  const double h = 3.7;
+  for (const std::size_t tile : {50, 25, 40, 130, 400}) { // 8, 16, 10, 4 and 1 tiles
+    SCOPED_TRACE(tile);
+    Particles q = p;
+    order_by_blocks(q, h, tile);
+    EXPECT_EQ(q.R, p.R);
+    EXPECT_EQ(q.a, p.a);
+    const std::size_t k = (400 + tile - 1) / tile, c = block_columns(k);
+    for (std::size_t b : {std::size_t{0}, std::size_t{400}}) {
+      std::vector<std::tuple<double, double, double>> was, now;
+      for (std::size_t i = b; i < b + 400; ++i) {
+        was.emplace_back(p.x[i], p.y[i], p.theta[i]);
+        now.emplace_back(q.x[i], q.y[i], q.theta[i]);
+      }
+      std::sort(was.begin(), was.end());
+      std::sort(now.begin(), now.end());
+      EXPECT_EQ(was, now) << "species at " << b; // a permutation within the species
+      auto tile_of = [&](std::size_t i) { return (i - b) / tile; };
+      for (std::size_t i = b; i < b + 400; ++i)
+        for (std::size_t j = i + 1; j < b + 400; ++j) {
+          const std::size_t ti = tile_of(i), tj = tile_of(j);
+          if (c > 1 && ti / c < tj / c) ASSERT_LE(q.y[i], q.y[j]) << i << " " << j; // bands
+          if (c > 1 && ti / c == tj / c && ti < tj) ASSERT_LE(q.x[i], q.x[j]) << i << " " << j;
+          if (ti == tj && j == i + 1) { // rows within a tile
+            const double ri = std::floor(q.y[i] / h), rj = std::floor(q.y[j] / h);
+            ASSERT_TRUE(ri < rj || (ri == rj && q.x[i] <= q.x[j])) << i;
+          }
+        }
+    }
+    if (c == 1) { // the rows order of the whole species
+      Particles r = p;
+      order_by_rows(r, h);
+      EXPECT_EQ(q.x, r.x);
+      EXPECT_EQ(q.y, r.y);
+    }
   }
 }

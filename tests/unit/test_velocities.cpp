@@ -42,3 +42,18 @@ TEST(Velocities, DiskPathIsTheGeneralLoopBitForBit) {
     }
   }
 }
+
+// Heun's particles keep their shapes, so it tells its force field whether they are all disks
+// (known_disks) and the evaluations do not count p.a again; without it (-1) they count.
+TEST(Velocities, HeunTellsItsForcesWhetherAllAreDisks) {
+  for (const double alpha : {0.0, 0.01, 4.0}) {
+    const Particles p = make_bidisperse(64, alpha, 1.4);
+    const Heun h(0.02, 1e-4, p);
+    EXPECT_EQ(h.forces().known_disks, alpha == 0.0 ? 1 : 0) << alpha;
+    ForceField f;
+    EXPECT_EQ(f.known_disks, -1);
+    EXPECT_EQ(field_disks(f, p), alpha == 0.0) << alpha;
+    f.known_disks = alpha == 0.0 ? 0 : 1; // obeyed as given, not counted
+    EXPECT_EQ(field_disks(f, p), alpha != 0.0) << alpha;
+  }
+}
