@@ -137,8 +137,12 @@ TEST(OrderByBlocks, BandsOfTilesOfRows) {
       for (std::size_t i = b; i < b + 400; ++i)
         for (std::size_t j = i + 1; j < b + 400; ++j) {
           const std::size_t ti = tile_of(i), tj = tile_of(j);
-          if (c > 1 && ti / c < tj / c) ASSERT_LE(q.y[i], q.y[j]) << i << " " << j; // bands
-          if (c > 1 && ti / c == tj / c && ti < tj) ASSERT_LE(q.x[i], q.x[j]) << i << " " << j;
+          if (c > 1 && ti / c < tj / c) { // bands by y
+            ASSERT_LE(q.y[i], q.y[j]) << i << " " << j;
+          }
+          if (c > 1 && ti / c == tj / c && ti < tj) { // tiles by x within a band
+            ASSERT_LE(q.x[i], q.x[j]) << i << " " << j;
+          }
           if (ti == tj && j == i + 1) { // rows within a tile
             const double ri = std::floor(q.y[i] / h), rj = std::floor(q.y[j] / h);
             ASSERT_TRUE(ri < rj || (ri == rj && q.x[i] <= q.x[j])) << i;
