@@ -13,7 +13,7 @@
 //    offset), numbered as a long run of that size keeps its particles: shuffled within each
 //    species below kRowOrderMin, by blocks above (order_by_blocks; System renumbers every 4th
 //    rebuild, reorder.hpp), so the benchmark pays the memory traffic a real run pays.
-//    --order rows measures the rows order of 0.2.6-0.3.5, --order shuffled the scrambled
+//    --order rows measures the rows order of 0.2.6-0.3.4, --order shuffled the scrambled
 //    numbering (docs/performance.md).
 // Beside each two-thread row: two independent one-thread runs side by side (side_by_side), the
 // speed-up this machine gives perfectly parallel work with the same code. After the table: one
@@ -104,7 +104,7 @@ std::string base_state(const Shape& s, long N, const fs::path& src, const fs::pa
 // k x k Lees-Edwards copies of a frame, each species shuffled (seeded: the same every time),
 // then, from kRowOrderMin particles, numbered by `order`: "blocks" (order_by_blocks: the order a
 // random start has and a long run keeps, System renumbering, reorder.hpp; the default), "rows"
-// (order_by_rows across the whole box, the order of 0.2.6-0.3.5) or "shuffled" (left shuffled:
+// (order_by_rows across the whole box, the order of 0.2.6-0.3.4) or "shuffled" (left shuffled:
 // the order a long run without renumbering drifts towards).
 std::string tiled(const std::string& base, int k, const fs::path& cache, const std::string& tag,
                   const Shape& shape, const std::string& order) {

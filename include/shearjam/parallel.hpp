@@ -24,8 +24,8 @@ inline constexpr std::size_t kParallelMin = 8192;
 
 // Which chunk the q-th task is: the two halves of the particle index range interleaved
 // (0, h, 1, h+1, ...; h = ceil(nc/2)). A bidisperse system keeps its small particles in the
-// first half and its big ones in the second, each numbered along rows for large N
-// (order_by_rows), so a contiguous block of tasks - what a static schedule gives a thread -
+// first half and its big ones in the second, each numbered by blocks for large N
+// (order_by_blocks, reorder.hpp), so a contiguous block of tasks - what a static schedule gives a thread -
 // is one region of space with both species. Threads then exchange only their boundaries:
 // data written by one core and read by another costs ~0.2 us per cache line on this machine.
 inline std::size_t chunk_at(std::size_t q, std::size_t nc) {

@@ -9,7 +9,7 @@
 // is even, so blocks are strips half the box high (rods and disks at N = 65536 and 262144:
 // 10-21% fewer ns per particle-step than rows across the whole box, and better than tiles
 // nearer square, docs/performance.md, session 17); fewer than four tiles give C = 1, the rows
-// order of 0.2.6-0.3.5 (order_by_rows, init.hpp). Rows beat a Hilbert curve through cells of
+// order of 0.2.6-0.3.4 (order_by_rows, init.hpp). Rows beat a Hilbert curve through cells of
 // the same size on this machine (rods, N = 262144: 95 against 118 ns per particle-step).
 // Shear keeps rows but scrambles the order within them over strains of order one, so System
 // renumbers every kReorderEvery-th neighbour-list rebuild (simulation.hpp).
