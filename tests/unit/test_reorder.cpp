@@ -120,7 +120,16 @@ TEST(OrderByBlocks, BandsOfTilesOfRows) {
   for (const std::size_t tile : {50, 25, 40, 130, 400}) { // 8, 16, 10, 4 and 1 tiles
     SCOPED_TRACE(tile);
     Particles q = p;
+    q.tag.resize(q.size());
+    std::iota(q.tag.begin(), q.tag.end(), 0);
     order_by_blocks(q, h, tile);
+    for (std::size_t i = 0; i < q.size(); ++i) { // each state travels with its tag
+      const auto t = static_cast<std::size_t>(q.tag[i]);
+      ASSERT_EQ(q.x[i], p.x[t]);
+      ASSERT_EQ(q.y[i], p.y[t]);
+      ASSERT_EQ(q.theta[i], p.theta[t]);
+      ASSERT_EQ(q.type[i], p.type[t]);
+    }
     EXPECT_EQ(q.R, p.R);
     EXPECT_EQ(q.a, p.a);
     const std::size_t k = (400 + tile - 1) / tile, c = block_columns(k);
