@@ -9,6 +9,7 @@
 
 #include "shearjam/geometry.hpp"
 #include "shearjam/random.hpp"
+#include "shearjam/reorder.hpp"
 #include "shearjam/trig.hpp"
 
 namespace shearjam {
@@ -94,33 +95,8 @@ void place_random(Particles& p, const Box& box, std::uint64_t seed, double min_g
 }
 
 void order_by_rows(Particles& p, double row_height) {
-  const std::size_t n = p.size();
-  const bool tags = !p.tag.empty();
-  std::vector<std::size_t> idx;
-  std::vector<double> x(n), y(n), th(n);
-  std::vector<std::int32_t> tag(tags ? n : 0);
-  for (std::size_t b = 0; b < n;) {
-    std::size_t e = b + 1;
-    while (e < n && p.R[e] == p.R[b] && p.a[e] == p.a[b]) ++e;
-    idx.resize(e - b);
-    for (std::size_t k = 0; k < idx.size(); ++k) idx[k] = b + k;
-    auto row = [&](std::size_t i) { return std::floor(p.y[i] / row_height); };
-    std::stable_sort(idx.begin(), idx.end(), [&](std::size_t i, std::size_t j) {
-      const double ri = row(i), rj = row(j);
-      return ri < rj || (ri == rj && p.x[i] < p.x[j]);
-    });
-    for (std::size_t k = 0; k < idx.size(); ++k) {
-      x[b + k] = p.x[idx[k]];
-      y[b + k] = p.y[idx[k]];
-      th[b + k] = p.theta[idx[k]];
-      if (tags) tag[b + k] = p.tag[idx[k]];
-    }
-    b = e;
-  }
-  p.x = std::move(x);
-  p.y = std::move(y);
-  p.theta = std::move(th);
-  if (tags) p.tag = std::move(tag);
+  // one tile holding each whole species: the rows order (reorder.cpp)
+  order_by_blocks(p, row_height, std::max<std::size_t>(1, p.size()));
 }
 
 } // namespace shearjam

@@ -6,8 +6,9 @@
 // A block is a fixed run of kBlockParticles / kParticleChunk consecutive tasks of the
 // interleaved chunk order (chunk_at, parallel.hpp): about the same piece of the box for both
 // species, since each is numbered by tiles of half a block from kRowOrderMin particles on
-// (order_by_blocks, reorder.hpp: strips half the box high from four blocks on, bands across
-// the box below), so a block mostly has pairs with the few blocks around it. The pairs of the list fall into
+// (order_by_blocks, reorder.hpp: strips half the box high above N = 24576, bands across the
+// box below), so a block mostly has pairs with the few blocks around it. The pairs of the list
+// fall into
 //  - each block's own pairs (both particles in it), in list order: summed by the serial fused
 //    loop into the block's particles;
 //  - the pairs between blocks, grouped by their two blocks (lo < hi; groups ordered by hi,
@@ -31,8 +32,9 @@
 namespace shearjam {
 
 // Particles per block by default: 32 chunks; at N = 32768 a quarter of the box (a strip half
-// its height and half its width, reorder.hpp). Large enough that few pairs cross between blocks (measured: docs/performance.md),
-// small enough that two threads share the blocks of N = 16384 and up.
+// its height and half its width, reorder.hpp). Large enough that few pairs cross between
+// blocks (measured: docs/performance.md), small enough that two threads share the blocks of
+// N = 16384 and up.
 inline constexpr std::size_t kBlockParticles = 8192;
 
 struct BlockSplit {
