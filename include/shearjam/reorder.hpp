@@ -6,10 +6,11 @@
 // / 2 particles: a block is the same tile of both species): the species sorted by y into bands
 // of C tiles, a band by x into its tiles, and a tile numbered along rows of the list range in
 // height (x within a row). C = block_columns(tiles): two bands of strips when the tile count
-// is even, so blocks are strips half the box high (rods and disks at N = 65536 and 262144:
-// 10-21% fewer ns per particle-step than rows across the whole box, and better than tiles
-// nearer square, docs/performance.md, session 17); fewer than four tiles give C = 1, the rows
-// order of 0.2.6-0.3.4 (order_by_rows, init.hpp). Rows beat a Hilbert curve through cells of
+// is even, so blocks are strips half the box high (against rows across the whole box, one
+// thread: disks 13-21% faster at N = 65536 and 262144, rods 8-17% at 65536 and 0-10% at
+// 262144; tiles nearer square gained less, docs/performance.md, session 17); fewer than four
+// tiles (N <= 24576) or a prime count give C = 1, the rows order of 0.2.6-0.3.4
+// (order_by_rows, init.hpp). Rows beat a Hilbert curve through cells of
 // the same size on this machine (rods, N = 262144: 95 against 118 ns per particle-step).
 // Shear keeps rows but scrambles the order within them over strains of order one, so System
 // renumbers every kReorderEvery-th neighbour-list rebuild (simulation.hpp).
