@@ -7,3 +7,7 @@ target_link_libraries(shearjam_bench PRIVATE shearjam::core shearjam_warnings be
 add_executable(shearjam_bench_runs bench_runs.cpp)
 target_compile_definitions(shearjam_bench_runs PRIVATE SHEARJAM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(shearjam_bench_runs PRIVATE shearjam::core shearjam_warnings fmt::fmt)
+
+# Paired in-process A/B of two starting configurations (docs/performance.md, session 17).
+add_executable(shearjam_bench_ab bench_ab.cpp)
+target_link_libraries(shearjam_bench_ab PRIVATE shearjam::core shearjam_warnings)

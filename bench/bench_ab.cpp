@@ -1,0 +1,79 @@
+// Paired A/B of two starting configurations of the same system (e.g. two numberings, written by
+// shearjam_bench_runs into its bench-cache): two Systems advanced in alternating chunks of
+// steps in one process, A then B, then B then A (ABBA), so that the VM's drift over seconds
+// falls on both alike. Prints the median and mean over rounds of time(A) / time(B) per chunk
+// (> 1: B is faster) and each side's median ns per particle-step. Pin it (taskset -c 1).
+//   shearjam_bench_ab A.gsd B.gsd N ALPHA PHI [ROUNDS (16)] [STEPS per chunk] [THREADS (1)]
+// STEPS defaults to 2e7 / N (about half a second of disks). Rate 1e-4, the rest the defaults
+// of shearjam run; 100 warm-up steps each.
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <vector>
+
+#include "shearjam/simulation.hpp"
+
+using namespace shearjam;
+
+namespace {
+
+Config config_for(const char* from, long N, double alpha, double phi) {
+  Config c;
+  c.init.from = from;
+  c.system.N = N;
+  c.system.alpha = alpha;
+  c.system.phi = phi;
+  c.shear.rate = 1e-4;
+  return c;
+}
+
+double median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+} // namespace
+
+int main(int argc, char** argv) {
+  if (argc < 6) {
+    std::fprintf(stderr, "usage: shearjam_bench_ab A.gsd B.gsd N ALPHA PHI [ROUNDS] [STEPS] "
+                         "[THREADS]\n");
+    return 2;
+  }
+  const long N = std::atol(argv[3]);
+  const double alpha = std::atof(argv[4]), phi = std::atof(argv[5]);
+  const int rounds = argc > 6 ? std::atoi(argv[6]) : 16;
+  const long steps = argc > 7 ? std::atol(argv[7]) : std::max(16L, 20000000L / std::max(1L, N));
+  const int threads = argc > 8 ? std::atoi(argv[8]) : 1;
+  if (N < 1 || rounds < 1 || steps < 1 || threads < 1) {
+    std::fprintf(stderr, "bench_ab: N, ROUNDS, STEPS and THREADS must be >= 1\n");
+    return 2;
+  }
+  System a(config_for(argv[1], N, alpha, phi)), b(config_for(argv[2], N, alpha, phi));
+  System* s[2] = {&a, &b};
+  for (System* x : s) {
+    x->set_threads(threads);
+    for (int k = 0; k < 100; ++k) x->advance(nullptr);
+  }
+  std::vector<double> ratio, ns[2];
+  for (int r = 0; r < rounds; ++r) {
+    double t[2];
+    for (int k = 0; k < 2; ++k) {
+      const int v = r % 2 == 0 ? k : 1 - k; // ABBA
+      const auto t0 = std::chrono::steady_clock::now();
+      for (long q = 0; q < steps; ++q) s[v]->advance(nullptr);
+      t[v] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      ns[v].push_back(1e9 * t[v] / (static_cast<double>(steps) * static_cast<double>(N)));
+    }
+    ratio.push_back(t[0] / t[1]);
+  }
+  double mean = 0.0;
+  for (double x : ratio) mean += x / static_cast<double>(ratio.size());
+  const auto [lo, hi] = std::minmax_element(ratio.begin(), ratio.end());
+  std::printf("N %ld alpha %g, %d thread(s): ns per particle-step A %.2f, B %.2f; time A / time B "
+              "median %.3f, mean %.3f, range %.3f-%.3f (%d rounds of %ld steps)\n",
+              N, alpha, threads, median(ns[0]), median(ns[1]), median(ratio), mean, *lo, *hi,
+              rounds, steps);
+  return 0;
+}
