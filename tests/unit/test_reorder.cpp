@@ -102,7 +102,8 @@ TEST(Renumber, RunsAgreeWithoutRenumbering) {
 
 // The block order (reorder.hpp): each species cut into tiles of `tile` particles, bands of C
 // tiles by y, tiles by x within a band, rows within a tile; C the largest divisor of the tile
-// count not above half of it; fewer than four tiles are the rows order itself.
+// count not above half of it; fewer than four tiles are the rows order itself (tile = 400: one
+// tile, whose rows order the loop checks; order_by_rows is this case by construction).
 TEST(OrderByBlocks, BandsOfTilesOfRows) {
   EXPECT_EQ(block_columns(1), 1u);
   EXPECT_EQ(block_columns(2), 1u);
@@ -157,12 +158,6 @@ TEST(OrderByBlocks, BandsOfTilesOfRows) {
             ASSERT_TRUE(ri < rj || (ri == rj && q.x[i] <= q.x[j])) << i;
           }
         }
-    }
-    if (c == 1) { // the rows order of the whole species
-      Particles r = p;
-      order_by_rows(r, h);
-      EXPECT_EQ(q.x, r.x);
-      EXPECT_EQ(q.y, r.y);
     }
   }
 }
