@@ -11,3 +11,7 @@ target_link_libraries(shearjam_bench_runs PRIVATE shearjam::core shearjam_warnin
 # Paired in-process A/B of two starting configurations (docs/performance.md, session 17).
 add_executable(shearjam_bench_ab bench_ab.cpp)
 target_link_libraries(shearjam_bench_ab PRIVATE shearjam::core shearjam_warnings)
+
+# Target 3 in one process: Systems of different N in turn, ratios per round (session 18).
+add_executable(shearjam_bench_scale bench_scale.cpp)
+target_link_libraries(shearjam_bench_scale PRIVATE shearjam::core shearjam_warnings)

@@ -2,7 +2,7 @@
 # The benchmark: whole runs of shearjam (N x alpha x threads x rate, from pre-sheared states,
 # medians of 3) and LAMMPS on the same disk system, in one invocation. Prints the markdown
 # table the README shows and writes it, with the JSON of every measurement, to OUT_DIR.
-#   scripts/bench.sh [BUILD_DIR] [OUT_DIR]      (make bench; about 12 minutes)
+#   scripts/bench.sh [BUILD_DIR] [OUT_DIR]      (make bench; about 13 minutes)
 # Run it on a quiet machine: other processes on the cores change every number. Beside each
 # two-thread row: two independent one-thread runs side by side (what the machine gives
 # perfectly parallel work); after the table, one thread pinned to each CPU in turn (how unequal
@@ -19,6 +19,21 @@ cd "$out"
   echo "(load average before: $(cut -d' ' -f1-3 /proc/loadavg))"
   echo
   "$build/bench/shearjam_bench_runs" --json "$out/bench-runs.json"
+  echo
+  # Target 3 with the VM's drift taken out: the sizes in one process, in turn (ABBA), from the
+  # states the table just used (bench-cache), ratios to N = 256 round by round.
+  echo "Per-particle cost against N = 256, in one process (shearjam_bench_scale: the four sizes in turn, ABBA, one thread; the median over 10 rounds of each size's ns per particle-step over N = 256's in the same round):"
+  echo
+  rods256="$src/studies/alpha4/runs/phi=0.9050/rate=0.0001/seed=1/final.gsd"
+  [ -f "$rods256" ] || rods256=bench-cache/rods-phi0.905-N256.gsd
+  for spec in "0 0.84 bench-cache/disks-phi0.84-N256.gsd disks-phi0.84" "4 0.905 $rods256 rods-phi0.905"; do
+    set -- $spec
+    echo '```'
+    "$build/bench/shearjam_bench_scale" "$1" "$2" 10 0.3 262144 "$3:256" \
+      "bench-cache/$4-N1024-x2-v3-blocks.gsd:4096" "bench-cache/$4-N1024-x8-v3-blocks.gsd:65536" \
+      "bench-cache/$4-N1024-x16-v3-blocks.gsd:262144"
+    echo '```'
+  done
   echo
   if command -v lmp > /dev/null; then
     echo "LAMMPS ($(lmp -h | sed -n 's/^Large-scale[^-]*- //p' | head -1)), bench/lammps-disks.in: disks, phi 0.84, rate 1e-4, one thread, median of 3 timed runs of S steps after S steps of pre-shear from a random start (S = 20000 at N = 1024, 1250 at 16384):"

@@ -21,6 +21,15 @@
 namespace shearjam {
 namespace {
 
+// Whether the torques need no zero fill: an owner that knows its particles are all disks
+// (known_disks, Heun) has a torque array that only ever holds +0 (filled with +0 at resize and
+// by every full evaluation; no disk kernel writes it; adding a disk's slot torque +0 to +0
+// gives +0). Skipping the fills then changes no bit and takes 32 B per particle-step of memory
+// traffic off a disk step at large N (docs/performance.md, session 18).
+bool torques_stay_zero(const ForceField& f) {
+  return f.disks && f.known_disks == 1;
+}
+
 // Spine directions and packed inputs of particles [i0, i0 + m).
 SHEARJAM_MULTIVERSION void prepare_rods(std::size_t i0, std::size_t m, const Particles& p,
                                         ForceField& f) {
@@ -75,15 +84,18 @@ void run_block(std::size_t t, const Particles& p, ImageBox b, ForceField& f) {
   const BlockSplit& s = f.split;
   const std::size_t n = p.size();
   ForceTotals& tally = f.tally[t];
+  const bool torques = !torques_stay_zero(f);
   for_block_runs(s, t, n, [&](std::size_t i0, std::size_t i1) {
     f.disks ? prepare_disks(i0, i1 - i0, p, f) : prepare_rods(i0, i1 - i0, p, f);
     std::fill(f.fx.begin() + i0, f.fx.begin() + i1, 0.0);
     std::fill(f.fy.begin() + i0, f.fy.begin() + i1, 0.0);
-    std::fill(f.tau.begin() + i0, f.tau.begin() + i1, 0.0);
+    if (torques) std::fill(f.tau.begin() + i0, f.tau.begin() + i1, 0.0);
   });
   const auto q0 = static_cast<std::ptrdiff_t>(s.slot_start[t]),
              q1 = static_cast<std::ptrdiff_t>(s.slot_start[t + 1]);
-  for (auto* c : {&f.cfx, &f.cfy, &f.ctau}) std::fill(c->begin() + q0, c->begin() + q1, 0.0);
+  std::fill(f.cfx.begin() + q0, f.cfx.begin() + q1, 0.0);
+  std::fill(f.cfy.begin() + q0, f.cfy.begin() + q1, 0.0);
+  if (torques) std::fill(f.ctau.begin() + q0, f.ctau.begin() + q1, 0.0);
   const auto k0 = static_cast<std::size_t>(s.own_start[t]),
              k1 = static_cast<std::size_t>(s.own_start[t + 1]);
   if (f.disks)
@@ -113,11 +125,12 @@ void run_group(std::size_t g, const Particles& p, ImageBox b, ForceField& f) {
 // between the halves, it was 6% slower on one thread: disks, N = 16384).
 void finish_block(std::size_t q, std::size_t n, ForceField& f, const ChunkPass* then) {
   const BlockSplit& s = f.split;
+  const bool torques = !torques_stay_zero(f);
   for (std::int32_t k = s.slot_start[q]; k < s.slot_start[q + 1]; ++k) {
     const auto i = static_cast<std::size_t>(s.slot_particle[k]);
     f.fx[i] += f.cfx[k];
     f.fy[i] += f.cfy[k];
-    f.tau[i] += f.ctau[k];
+    if (torques) f.tau[i] += f.ctau[k];
   }
   if (then) for_block_runs(s, q, n, *then);
 }

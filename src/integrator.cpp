@@ -20,10 +20,10 @@ Mobility::Mobility(const Particles& p) : inv_area(p.size()), e(p.size()) {
 
 namespace {
 
-// overdamped_velocities for particles [b, e). Pure = false: simple shear at `rate` (Eq. 18-19);
-// Pure = true: pure shear at eps_dot = `rate` in box units (no affine term; the host turns a rod
-// at -e eps_dot sin 2theta, drag_general.hpp). Separate instances, so that the simple-shear loop
-// is the one it always was.
+// overdamped_velocities for particles [b, e), into vx[0 .. e - b) (and vy, w). Pure = false: simple
+// shear at `rate` (Eq. 18-19); Pure = true: pure shear at eps_dot = `rate` in box units (no affine
+// term; the host turns a rod at -e eps_dot sin 2theta, drag_general.hpp). Separate instances, so
+// that the simple-shear loop is the one it always was.
 template <bool Pure>
 SHEARJAM_MULTIVERSION void velocities_range(const Particles& p, const Mobility& m,
                                             const ForceField& f, double rate, std::size_t b,
@@ -40,18 +40,18 @@ SHEARJAM_MULTIVERSION void velocities_range(const Particles& p, const Mobility& 
   for (std::size_t i = b; i < e_; ++i) {
     const double inv_a = inv_area[i];
     if constexpr (Pure) {
-      vx[i] = fx[i] * inv_a;
-      vy[i] = fy[i] * inv_a;
+      vx[i - b] = fx[i] * inv_a;
+      vy[i - b] = fy[i] * inv_a;
       // sin 2theta = 2 ux uy from the pair loop's spine directions (unset for disks: e = 0)
       const double s2 = disks * (2.0 * ux[i] * uy[i]);
-      w[i] = -rate * e[i] * s2 + tau[i] * inv_a / I[i];
+      w[i - b] = -rate * e[i] * s2 + tau[i] * inv_a / I[i];
     } else {
-      vx[i] = rate * y[i] + fx[i] * inv_a;
-      vy[i] = fy[i] * inv_a;
+      vx[i - b] = rate * y[i] + fx[i] * inv_a;
+      vy[i - b] = fy[i] * inv_a;
       // f(theta) of Eq. 15 with cos 2theta = ux^2 - uy^2 from the pair loop's spine directions
       // (unset for disks, whose f is 1/2).
       const double c2 = disks * (ux[i] * ux[i] - uy[i] * uy[i]);
-      w[i] = -rate * drag_f_e(c2, e[i]) + tau[i] * inv_a / I[i];
+      w[i - b] = -rate * drag_f_e(c2, e[i]) + tau[i] * inv_a / I[i];
     }
   }
 }
@@ -77,13 +77,13 @@ SHEARJAM_MULTIVERSION void velocities_disks(const Particles& p, const Mobility& 
   const double w0 = disk_spin(rate);
   for (std::size_t i = b; i < e_; ++i) {
     const double inv_a = inv_area[i];
-    vx[i] = rate * y[i] + fx[i] * inv_a;
-    vy[i] = fy[i] * inv_a;
-    if constexpr (Spin) w[i] = w0;
+    vx[i - b] = rate * y[i] + fx[i] * inv_a;
+    vy[i - b] = fy[i] * inv_a;
+    if constexpr (Spin) w[i - b] = w0;
   }
 }
 
-// overdamped_velocities of particles [b, e).
+// overdamped_velocities of particles [b, e), into vx[0 .. e - b) (and vy, w).
 void velocities_chunk(const Particles& p, const Mobility& m, const ForceField& f, double rate,
                       double pure_rate, std::size_t b, std::size_t e, double* vx, double* vy,
                       double* w) {
@@ -100,7 +100,7 @@ void velocities_chunk(const Particles& p, const Mobility& m, const ForceField& f
 void overdamped_velocities(const Particles& p, const Mobility& m, const ForceField& f, double rate,
                            double* vx, double* vy, double* w, int threads, double pure_rate) {
   for_chunks(p.size(), threads, [&](std::size_t b, std::size_t e) {
-    velocities_chunk(p, m, f, rate, pure_rate, b, e, vx, vy, w);
+    velocities_chunk(p, m, f, rate, pure_rate, b, e, vx + b, vy + b, w + b);
   });
 }
 
@@ -112,7 +112,7 @@ Heun::Heun(double dt, const Flow& flow, const Particles& p)
   const std::size_t n = p.size();
   f_.resize(n);
   f_.known_disks = disks_ ? 1 : 0; // the shapes are fixed, like mob_
-  for (auto* v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_, &vx2_, &vy2_, &w2_}) v->assign(n, 0.0);
+  for (auto* v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_}) v->assign(n, 0.0);
 }
 
 void Heun::check_crossed(std::int64_t n) const {
@@ -135,7 +135,15 @@ double Heun::first_setup(Particles& p, Box& box, NeighborList& nl, std::int64_t 
   }
   const double g = box_strain_at(n);
   box.gamma = lees_edwards_offset(g);
-  nl.update(p, box, g);
+  // nl.update(p, box, g) in its two halves, so that the count of disks reads no angle
+  // (MoveTest::disks): the same decision, three arrays fewer over N
+  NeighborList::MoveTest t = nl.move_test(p, box, g);
+  t.disks = disks_;
+  const std::int64_t moved =
+      !t.ok ? 0 : count_chunks(p.size(), threads_, [&](std::size_t b, std::size_t e) {
+        return nl.count_moved(t, p, b, e);
+      });
+  nl.update_counted(p, box, g, t, moved);
   // Under compression and pure shear, in box units the host's affine motion drops out: the
   // velocities are the non-affine ones (pure shear still turns the rods).
   return shear_ ? rate_at(n) : 0.0;
@@ -162,9 +170,10 @@ void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample
   std::atomic<std::int64_t> moved{0};
   compute_forces_then(p, box, nl, f_, tot_, [&](std::size_t b, std::size_t e) {
     if (s.spin)
-      velocities_disks<false>(p, mob_, f_, rate, b, e, vx1_.data(), vy1_.data(), nullptr);
+      velocities_disks<false>(p, mob_, f_, rate, b, e, vx1_.data() + b, vy1_.data() + b, nullptr);
     else
-      velocities_chunk(p, mob_, f_, rate, pure_rate_, b, e, vx1_.data(), vy1_.data(), w1_.data());
+      velocities_chunk(p, mob_, f_, rate, pure_rate_, b, e, vx1_.data() + b, vy1_.data() + b,
+                       w1_.data() + b);
     const std::int64_t m = predict(p, nl, s, b, e);
     if (m > 0) moved.fetch_add(m, std::memory_order_relaxed);
   });
@@ -178,7 +187,8 @@ void Heun::begin(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sampl
   // (compression: the totals always, for the caller's pressure threshold)
   if (sample == nullptr && samples_) { // forces only, the velocities in the same threads
     compute_forces_then(p, box, nl, f_, tot_, [&](std::size_t b, std::size_t e) {
-      velocities_chunk(p, mob_, f_, rate, pure_rate_, b, e, vx1_.data(), vy1_.data(), w1_.data());
+      velocities_chunk(p, mob_, f_, rate, pure_rate_, b, e, vx1_.data() + b, vy1_.data() + b,
+                       w1_.data() + b);
     });
     check_crossed(n);
     return;
@@ -208,6 +218,9 @@ void Heun::sample_only(Particles& p, Box& box, NeighborList& nl, std::int64_t n,
 }
 
 namespace {
+
+// Particles per piece of the second stage's pass, whose rates stay in a stack buffer (3 x 4 KB).
+constexpr std::size_t kRateScratch = 512;
 
 // The per-particle loops of a Heun step, one coordinate at a time: free functions with raw
 // non-aliasing pointers and counts instead of branches, so each one vectorises. (Written
@@ -325,19 +338,24 @@ void Heun::second_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n
   std::atomic<std::int64_t> nonfinite{0}, outside{0};
   const double w2 = disk_spin(rate2);
   compute_forces_then(p, box, nl, f_, tot_, [&](std::size_t b, std::size_t e) {
-    if (s.spin)
-      velocities_disks<false>(p, mob_, f_, rate2, b, e, vx2_.data(), vy2_.data(), nullptr);
-    else
-      velocities_chunk(p, mob_, f_, rate2, pure_rate_, b, e, vx2_.data(), vy2_.data(), w2_.data());
-    const std::size_t m = e - b;
-    std::size_t bad =
-        correct_scaled(m, h, lx, p.x.data() + b, x0_.data() + b, vx1_.data() + b, vx2_.data() + b);
-    bad +=
-        correct_scaled(m, h, ly, p.y.data() + b, y0_.data() + b, vy1_.data() + b, vy2_.data() + b);
-    bad += s.spin ? turn_constant(m, h, s.w1, w2, p.theta.data() + b)
-                  : correct_scaled(m, h, 1.0, p.theta.data() + b, th0_.data() + b, w1_.data() + b,
-                                   w2_.data() + b);
-    const std::size_t out = count_outside(m, box.Lx, box.Ly, p.x.data() + b, p.y.data() + b);
+    std::size_t bad = 0, out = 0;
+    for (std::size_t c = b; c < e; c += kRateScratch) {
+      // the second stage's rates live only from here to the corrector: in this thread's stack,
+      // a few KB that stay in L1, instead of arrays of N that a large system streams through
+      // memory (32 B per particle-step for disks, 48 B for rods; docs/performance.md, session 18)
+      alignas(64) double v2x[kRateScratch], v2y[kRateScratch], v2w[kRateScratch];
+      const std::size_t c1 = std::min(e, c + kRateScratch), m = c1 - c;
+      if (s.spin)
+        velocities_disks<false>(p, mob_, f_, rate2, c, c1, v2x, v2y, nullptr);
+      else
+        velocities_chunk(p, mob_, f_, rate2, pure_rate_, c, c1, v2x, v2y, v2w);
+      bad += correct_scaled(m, h, lx, p.x.data() + c, x0_.data() + c, vx1_.data() + c, v2x);
+      bad += correct_scaled(m, h, ly, p.y.data() + c, y0_.data() + c, vy1_.data() + c, v2y);
+      bad += s.spin ? turn_constant(m, h, s.w1, w2, p.theta.data() + c)
+                    : correct_scaled(m, h, 1.0, p.theta.data() + c, th0_.data() + c, w1_.data() + c,
+                                     v2w);
+      out += count_outside(m, box.Lx, box.Ly, p.x.data() + c, p.y.data() + c);
+    }
     if (bad > 0) nonfinite.fetch_add(static_cast<std::int64_t>(bad), std::memory_order_relaxed);
     if (out > 0) outside.fetch_add(static_cast<std::int64_t>(out), std::memory_order_relaxed);
   });

@@ -147,7 +147,9 @@ private:
   Mobility mob_;
   ForceField f_;
   ForceTotals tot_;
-  std::vector<double> x0_, y0_, th0_, vx1_, vy1_, w1_, vx2_, vy2_, w2_;
+  // the state at step n and the first stage's rates (the second stage's live in a stack
+  // buffer of its pass: second_stage)
+  std::vector<double> x0_, y0_, th0_, vx1_, vy1_, w1_;
 };
 
 } // namespace shearjam

@@ -143,6 +143,39 @@ TEST(HeunStep, PredictorInTheFirstPassIsBeginPlusFinish) {
   }
 }
 
+// A Heun of disks skips the torques' zero fills by blocks (they only ever hold +0): after many
+// steps with rebuilds, its forces at the configuration equal a fresh field's (which fills
+// them), bit for bit, torques included, under steady shear (the torques unread) and pure
+// shear (read by the velocities). (The second stage's rates in a stack buffer, also session 18,
+// are checked by the golden summaries and the O(N^2) and thread tests: same bits.)
+TEST(HeunStep, DiskTorquesStayZeroWithoutTheirFills) {
+  for (const bool pure : {false, true}) {
+    Config c;
+    c.system.N = 9000;
+    c.system.alpha = 0.0;
+    c.system.phi = 0.84;
+    c.shear.rate = 2e-3;
+    if (pure) c.shear.protocol = "pure", c.shear.strain = 1.0, c.shear.discard = 0.0;
+    System s(c);
+    s.set_threads(2);
+    for (int k = 0; k < 300; ++k) s.advance(nullptr);
+    ASSERT_TRUE(uses_blocks(s.heun.forces(), s.particles.size()));
+    ASSERT_GT(s.nlist.builds(), 2u) << pure;
+    s.heun.begin(s.particles, s.box, s.nlist, s.step);
+    ForceField fresh;
+    fresh.resize(s.particles.size());
+    fresh.threads = 2;
+    std::fill(fresh.tau.begin(), fresh.tau.end(), 1.0); // filled by the evaluation, not resize
+    ForceTotals tot;
+    compute_forces(s.particles, s.box, s.nlist, fresh, tot, false);
+    EXPECT_TRUE(same_bits(s.heun.forces().fx, fresh.fx)) << pure;
+    EXPECT_TRUE(same_bits(s.heun.forces().fy, fresh.fy)) << pure;
+    EXPECT_TRUE(same_bits(s.heun.forces().tau, fresh.tau)) << pure;
+    EXPECT_TRUE(std::all_of(fresh.tau.begin(), fresh.tau.end(),
+                            [](double t) { return t == 0.0 && !std::signbit(t); }));
+  }
+}
+
 TEST(Threads, ZeroMeansEveryCore) {
   EXPECT_GE(resolve_threads(0), 1);
   EXPECT_EQ(resolve_threads(3), 3);
