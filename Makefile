@@ -38,7 +38,7 @@ sanitize: deps
 	cmake --build build-asan -j $(JOBS)
 	cd build-asan && ctest --output-on-failure -j $(JOBS) -LE 'validation|slow'
 
-# The performance table of the README (whole runs, threads, N up to 262144, LAMMPS): ~12 min.
+# The performance table of the README (whole runs, threads, N up to 262144, LAMMPS): 6-13 min (the sizes in one process at the end).
 # Kernel micro-benchmarks: ./$(BUILD)/bench/shearjam_bench (Google Benchmark).
 bench: build
 	./scripts/bench.sh $(BUILD)
