@@ -2,7 +2,7 @@
 # The benchmark: whole runs of shearjam (N x alpha x threads x rate, from pre-sheared states,
 # medians of 3) and LAMMPS on the same disk system, in one invocation. Prints the markdown
 # table the README shows and writes it, with the JSON of every measurement, to OUT_DIR.
-#   scripts/bench.sh [BUILD_DIR] [OUT_DIR]      (make bench; about 13 minutes)
+#   scripts/bench.sh [BUILD_DIR] [OUT_DIR]      (make bench; 6-13 minutes)
 # Run it on a quiet machine: other processes on the cores change every number. Beside each
 # two-thread row: two independent one-thread runs side by side (what the machine gives
 # perfectly parallel work); after the table, one thread pinned to each CPU in turn (how unequal

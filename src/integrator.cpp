@@ -135,15 +135,7 @@ double Heun::first_setup(Particles& p, Box& box, NeighborList& nl, std::int64_t 
   }
   const double g = box_strain_at(n);
   box.gamma = lees_edwards_offset(g);
-  // nl.update(p, box, g) in its two halves, so that the count of disks reads no angle
-  // (MoveTest::disks): the same decision, three arrays fewer over N
-  NeighborList::MoveTest t = nl.move_test(p, box, g);
-  t.disks = disks_;
-  const std::int64_t moved =
-      !t.ok ? 0 : count_chunks(p.size(), threads_, [&](std::size_t b, std::size_t e) {
-        return nl.count_moved(t, p, b, e);
-      });
-  nl.update_counted(p, box, g, t, moved);
+  nl.update(p, box, g, disks_); // (disks: the count reads no angle, three arrays fewer over N)
   // Under compression and pure shear, in box units the host's affine motion drops out: the
   // velocities are the non-affine ones (pure shear still turns the rods).
   return shear_ ? rate_at(n) : 0.0;

@@ -47,11 +47,13 @@ public:
   // then).
   bool valid_scaled(const Particles& p, const Box& box) const;
 
-  // Ensures validity, rebuilding if needed; returns true if it rebuilt.
-  bool update(const Particles& p, const Box& box, double gamma_total) {
-    if (built_ &&
-        (box.Lx == Lx_ref_ && box.Ly == Ly_ref_ ? valid(p, gamma_total) : valid_scaled(p, box)))
-      return false;
+  // Ensures validity, rebuilding if needed; returns true if it rebuilt. disks: the caller
+  // knows every particle is a disk, so the count reads no angle (MoveTest::disks below; the same
+  // decision).
+  bool update(const Particles& p, const Box& box, double gamma_total, bool disks = false) {
+    MoveTest t = move_test(p, box, gamma_total); // valid()'s test, or valid_scaled()'s
+    t.disks = disks;
+    if (built_ && passes(t, p)) return false;
     build(p, box, gamma_total);
     return true;
   }
