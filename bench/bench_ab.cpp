@@ -12,28 +12,12 @@
 #include <cstdlib>
 #include <vector>
 
+#include "bench_system.hpp"
 #include "shearjam/simulation.hpp"
 
 using namespace shearjam;
-
-namespace {
-
-Config config_for(const char* from, long N, double alpha, double phi) {
-  Config c;
-  c.init.from = from;
-  c.system.N = N;
-  c.system.alpha = alpha;
-  c.system.phi = phi;
-  c.shear.rate = 1e-4;
-  return c;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-} // namespace
+using shearjam::bench::config_from;
+using shearjam::bench::median;
 
 int main(int argc, char** argv) {
   if (argc < 6) {
@@ -50,7 +34,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench_ab: N, ROUNDS, STEPS and THREADS must be >= 1\n");
     return 2;
   }
-  System a(config_for(argv[1], N, alpha, phi)), b(config_for(argv[2], N, alpha, phi));
+  System a(config_from(argv[1], N, alpha, phi)), b(config_from(argv[2], N, alpha, phi));
   System* s[2] = {&a, &b};
   for (System* x : s) {
     x->set_threads(threads);

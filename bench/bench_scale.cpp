@@ -22,26 +22,14 @@
 #include <string>
 #include <vector>
 
+#include "bench_system.hpp"
 #include "shearjam/simulation.hpp"
 
 using namespace shearjam;
+using shearjam::bench::config_from;
+using shearjam::bench::median;
 
 namespace {
-
-Config config_for(const std::string& from, long N, double alpha, double phi) {
-  Config c;
-  c.init.from = from;
-  c.system.N = N;
-  c.system.alpha = alpha;
-  c.system.phi = phi;
-  c.shear.rate = 1e-4;
-  return c;
-}
-
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
 
 // The minimal per-particle data of a step: x, y (and theta) read and written, their references
 // and 20 B of list read. Bytes per particle: 60 for disks, 76 for rods.
@@ -114,7 +102,7 @@ int main(int argc, char** argv) {
       std::fprintf(stderr, "bench_scale: '%s' is not FILE:N with N >= 1\n", spec.c_str());
       return 2;
     }
-    x.sys = std::make_unique<System>(config_for(spec.substr(0, c1), x.N, alpha, phi));
+    x.sys = std::make_unique<System>(config_from(spec.substr(0, c1), x.N, alpha, phi));
     if (c2 != std::string::npos)
       x.pool = std::make_unique<Pool>(static_cast<std::size_t>(stream_n), alpha > 0.0,
                                       spec.size() > c2 + 8 ? std::atoi(spec.c_str() + c2 + 8) : 0);
