@@ -87,14 +87,6 @@ bool NeighborList::passes(const MoveTest& t, const Particles& p) const {
                  }) == 0;
 }
 
-bool NeighborList::valid(const Particles& p, double gamma_total) const {
-  return passes(sheared_test(gamma_total), p);
-}
-
-bool NeighborList::valid_scaled(const Particles& p, const Box& box) const {
-  return passes(scaled_test(p, box), p);
-}
-
 void NeighborList::on_wrap(std::size_t i, double ny, double nx, const Box& box,
                            double gamma_total) {
   // The particle moved by S = (-ny gamma Ly - nx Lx, -ny Ly). Shift the reference by S mapped

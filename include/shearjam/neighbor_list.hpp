@@ -30,10 +30,6 @@ public:
   // skin > 0, units of 2R_s.
   explicit NeighborList(double skin = 0.4) : skin_(skin) {}
 
-  // True when the list, built at total strain gamma_ref, is still valid for the current state
-  // at total strain gamma_total. O(N), no allocation.
-  bool valid(const Particles& p, double gamma_total) const;
-
   // Rebuilds the list for the current state (O(N) with cells; a side too short for 3 cells is
   // one row of cells; O(N^2) only for boxes too small for 3 cells along either side). The box must
   // be at its current Lees-Edwards offset.
@@ -43,15 +39,11 @@ public:
   // applied to the particle when wrapping it into the box (ny rows in y, nx periods in x).
   void on_wrap(std::size_t i, double ny, double nx, const Box& box, double gamma_total);
 
-  // The same for a box whose sides differ from those at the build (no Lees-Edwards strain since
-  // then).
-  bool valid_scaled(const Particles& p, const Box& box) const;
-
   // Ensures validity, rebuilding if needed; returns true if it rebuilt. disks: the caller
   // knows every particle is a disk, so the count reads no angle (MoveTest::disks below; the same
   // decision).
   bool update(const Particles& p, const Box& box, double gamma_total, bool disks = false) {
-    MoveTest t = move_test(p, box, gamma_total); // valid()'s test, or valid_scaled()'s
+    MoveTest t = move_test(p, box, gamma_total);
     t.disks = disks;
     if (built_ && passes(t, p)) return false;
     build(p, box, gamma_total);
@@ -60,8 +52,8 @@ public:
 
   // update() in two halves, so that a caller can count inside a pass of its own (Heun's
   // predictor) instead of in a loop of the list's: move_test gives the test update() applies
-  // for (box, gamma_total) - valid's if the box has the sides of the build, else
-  // valid_scaled's; ok = false when the affine change alone uses up the skin -, count_moved
+  // for (box, gamma_total) - the sheared test if the box has the sides of the build, else the
+  // scaled one; ok = false when the affine change alone uses up the skin -, count_moved
   // counts the particles of [b, e) over its threshold, and update_counted rebuilds when the
   // list was not built, the test is not ok, or any particle was counted. The same decisions
   // as update(), to the bit.
@@ -94,7 +86,7 @@ public:
   std::uint64_t generation() const { return generation_; }
   std::uint64_t builds() const { return builds_; }
   double skin() const { return skin_; }
-  // Threads for valid() and build() (the list and every decision are the same for any count).
+  // Threads for update() and build() (the list and every decision are the same for any count).
   void set_threads(int t) { threads_ = t < 1 ? 1 : t; }
   // Largest centre-centre distance at which two particles can be listed.
   double list_range(const Particles& p) const;
@@ -142,7 +134,7 @@ private:
   std::uint64_t builds_ = 0;
   double gamma_ref_ = 0.0;
   double Lx_ref_ = 0.0, Ly_ref_ = 0.0; // box sides at build
-  mutable double range_ = -1.0;        // list_range of the particles, cached by valid_scaled
+  mutable double range_ = -1.0;        // list_range of the particles, cached by scaled_test
   double dmax_ = 0.0;                  // largest R_i + R_j
   std::vector<double> xr_, yr_, thr_;  // reference state at build
   std::vector<std::int32_t> start_, nbr_;

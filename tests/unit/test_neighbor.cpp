@@ -269,7 +269,7 @@ TEST(ForcePaths, PassAfterForcesSeesFinalForcesOnce) {
 
 // update() in two halves (move_test, count_moved over chunks, update_counted) takes the same
 // decision as update() at every step: under shear (the strain growing, the offset at the state's)
-// and with the box sides changing (valid_scaled's test), from an unbuilt list, with rebuilds
+// and with the box sides changing (the scaled test), from an unbuilt list, with rebuilds
 // on the way; for disks also with the test's disks flag (count_moved then reads no angle).
 TEST(NeighborList, UpdateInTwoHalvesDecidesAsUpdate) {
   for (int variant : {0, 1, 2, 3}) {
@@ -308,7 +308,7 @@ TEST(NeighborList, UpdateInTwoHalvesDecidesAsUpdate) {
 }
 
 // The neighbour list under isotropic compression (the box shrinking every step, validity by
-// NeighborList::valid_scaled): at every 5th of 250 Heun steps compressing phi 0.45 -> 0.74
+// NeighborList::scaled_test): at every 5th of 250 Heun steps compressing phi 0.45 -> 0.74
 // (rate 5e-2, the jam "rate" protocol's flow, fast, so that the affine shrink and not the
 // non-affine motion decides the rebuilds: without its shrink term the list misses contacts of
 // the rods, checked)

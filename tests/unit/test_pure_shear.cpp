@@ -69,7 +69,7 @@ INSTANTIATE_TEST_SUITE_P(Alphas, PureShearVsAllPairs, ::testing::Values(0.0, 1.0
 // The affine deformation alone: a configuration carried with the box (positions scaled by
 // lambda_x, lambda_y, nothing else moving, so eps_i = 0) through Hencky strain 1.2 in steps of
 // 4e-3 (for alpha = 4 the box ends 19 wide in y, under 3 list ranges: the cell list's one-row
-// mode). Only the shrink term of valid_scaled can trigger the rebuilds; at every step every
+// mode). Only the shrink term of scaled_test can trigger the rebuilds; at every step every
 // contact of the reference is in the list (without the term the list is never rebuilt and
 // misses contacts: checked).
 TEST(PureShear, AffineDeformationAloneTriggersRebuilds) {
