@@ -26,29 +26,46 @@ void BlockSplit::chunks_of(std::size_t b, std::vector<std::size_t>& out) const {
 
 namespace {
 
-// Each block's chunks and its own pairs, its particles in increasing index: the list order
-// restricted to the block.
+// Each block's chunks and the local numbering of its particles (the chunks in increasing
+// order; only the system's last chunk may be short, and it is the last of its block).
+void local_numbering(std::size_t n, BlockSplit& s) {
+  const std::size_t nb = s.blocks;
+  std::vector<std::size_t> chunks;
+  s.chunk_list.clear();
+  s.chunk_start.assign(nb + 1, 0);
+  s.local_of.assign(n, -1);
+  for (std::size_t b = 0; b < nb; ++b) {
+    s.chunks_of(b, chunks);
+    std::size_t l = 0;
+    for (std::size_t c : chunks) {
+      s.chunk_list.push_back(static_cast<std::int32_t>(c));
+      for (std::size_t i = c * kParticleChunk; i < std::min(n, (c + 1) * kParticleChunk); ++i)
+        s.local_of[i] = static_cast<std::int32_t>(l++);
+    }
+    s.chunk_start[b + 1] = static_cast<std::int32_t>(s.chunk_list.size());
+  }
+}
+
+// Each block's own pairs, its particles in increasing index: the list order restricted to the
+// block, in its local numbering.
 void own_pairs(const NeighborList& nl, std::size_t n, BlockSplit& s) {
   const std::int32_t *start = nl.start().data(), *nbr = nl.nbr().data();
-  const std::int32_t* blk = s.block_of.data();
+  const std::int32_t *blk = s.block_of.data(), *loc = s.local_of.data();
   const std::size_t nb = s.blocks;
   s.own_start.assign(nb + 1, 0);
   s.own_first.clear();
   s.own_nbr.clear();
-  std::vector<std::size_t> chunks;
-  s.chunk_list.clear();
-  s.chunk_start.assign(nb + 1, 0);
   for (std::size_t b = 0; b < nb; ++b) {
-    s.chunks_of(b, chunks);
-    for (std::size_t c : chunks) s.chunk_list.push_back(static_cast<std::int32_t>(c));
-    s.chunk_start[b + 1] = static_cast<std::int32_t>(s.chunk_list.size());
-    for (std::size_t c : chunks)
+    for (auto q = static_cast<std::size_t>(s.chunk_start[b]);
+         q < static_cast<std::size_t>(s.chunk_start[b + 1]); ++q) {
+      const auto c = static_cast<std::size_t>(s.chunk_list[q]);
       for (std::size_t i = c * kParticleChunk; i < std::min(n, (c + 1) * kParticleChunk); ++i)
         for (std::int32_t k = start[i]; k < start[i + 1]; ++k)
           if (blk[nbr[k]] == static_cast<std::int32_t>(b)) {
-            s.own_first.push_back(static_cast<std::int32_t>(i));
-            s.own_nbr.push_back(nbr[k]);
+            s.own_first.push_back(loc[i]);
+            s.own_nbr.push_back(loc[nbr[k]]);
           }
+    }
     s.own_start[b + 1] = static_cast<std::int32_t>(s.own_first.size());
   }
 }
@@ -106,11 +123,13 @@ void slots(std::size_t n, BlockSplit& s) {
   std::sort(s.sort_keys.begin(), s.sort_keys.end());
   s.sort_keys.erase(std::unique(s.sort_keys.begin(), s.sort_keys.end()), s.sort_keys.end());
   s.slot_particle.resize(s.sort_keys.size());
+  s.slot_local.resize(s.sort_keys.size());
   s.slot_start.assign(s.blocks + 1, 0);
   s.slot_of.assign(n, -1); // the particle's first slot
   for (std::size_t q = s.sort_keys.size(); q-- > 0;) {
     const auto i = static_cast<std::int32_t>((s.sort_keys[q] / nb) % nn);
     s.slot_particle[q] = i;
+    s.slot_local[q] = s.local_of[static_cast<std::size_t>(i)];
     s.slot_of[static_cast<std::size_t>(i)] = static_cast<std::int32_t>(q);
     ++s.slot_start[static_cast<std::size_t>(blk[i]) + 1];
   }
@@ -178,6 +197,7 @@ void split_pairs(const NeighborList& nl, std::size_t n, std::size_t block_partic
                   static_cast<std::ptrdiff_t>(std::min(n, (c + 1) * kParticleChunk)),
               static_cast<std::int32_t>(q / s.tasks_per_block));
   }
+  local_numbering(n, s);
   own_pairs(nl, n, s);
   groups(nl, s);
   slots(n, s);

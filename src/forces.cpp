@@ -35,9 +35,8 @@ SHEARJAM_MULTIVERSION void disk_forces_blocked(const Particles& p, const Box& bo
                                                ForceTotals& tot) {
   PackedDisk* __restrict pk = f.disk_pack.data();
   detail::pack_disks(0, p.size(), p.x.data(), p.y.data(), p.R.data(), pk);
-  detail::disk_scatter_range<false>(nl.pairs(), nl.first().data(), nl.nbr().data(), nullptr,
-                                    nullptr, pk, p.x.data(), p.y.data(), box.image(),
-                                    f.fx.data(), f.fy.data(), tot);
+  detail::disk_scatter_range(nl.pairs(), nl.first().data(), nl.nbr().data(), pk, box.image(),
+                             f.fx.data(), f.fy.data(), tot);
 }
 
 // Disks, sampled evaluations: forces plus stress, energy, contact counts and records. The
@@ -99,9 +98,8 @@ SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles& p, const Box& box
   PackedParticle* __restrict pk = f.pack.data();
   detail::pack_rods(0, p.size(), p.x.data(), p.y.data(), f.ux.data(), f.uy.data(), p.a.data(),
                     p.R.data(), pk);
-  detail::rod_scatter_range<false>(nl.pairs(), nl.first().data(), nl.nbr().data(), nullptr,
-                                   nullptr, pk, p.R.data(), box.image(), f.fx.data(),
-                                   f.fy.data(), f.tau.data(), tot);
+  detail::rod_scatter_range(nl.pairs(), nl.first().data(), nl.nbr().data(), pk, box.image(),
+                            f.fx.data(), f.fy.data(), f.tau.data(), tot);
 }
 
 // Rods, sampled evaluations: forces, torques, stress, energy, contact types and records.

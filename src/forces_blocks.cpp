@@ -30,38 +30,37 @@ bool torques_stay_zero(const ForceField& f) {
   return f.disks && f.known_disks == 1;
 }
 
-// Spine directions and packed inputs of particles [i0, i0 + m).
+// Spine directions and packed inputs of particles [i0, i0 + m), the inputs into pk[0 .. m).
 SHEARJAM_MULTIVERSION void prepare_rods(std::size_t i0, std::size_t m, const Particles& p,
-                                        ForceField& f) {
+                                        ForceField& f, PackedParticle* pk) {
   sin_cos_array(p.theta.data() + i0, f.uy.data() + i0, f.ux.data() + i0, m);
   detail::pack_rods(i0, i0 + m, p.x.data(), p.y.data(), f.ux.data(), f.uy.data(), p.a.data(),
-                    p.R.data(), f.pack.data());
+                    p.R.data(), pk);
 }
 
 SHEARJAM_MULTIVERSION void prepare_disks(std::size_t i0, std::size_t m, const Particles& p,
-                                         ForceField& f) {
-  detail::pack_disks(i0, i0 + m, p.x.data(), p.y.data(), p.R.data(), f.disk_pack.data());
+                                         PackedDisk* pk) {
+  detail::pack_disks(i0, i0 + m, p.x.data(), p.y.data(), p.R.data(), pk);
 }
 
-// The sums of pairs [k0, k1) of (I, J) into out (slots SI, SJ when Slots).
-template <bool Slots>
-SHEARJAM_MULTIVERSION void
-disk_range(std::size_t k0, std::size_t k1, const std::int32_t* I, const std::int32_t* J,
-           const std::int32_t* SI, const std::int32_t* SJ, const Particles& p, const ForceField& f,
-           ImageBox b, double* ox, double* oy, ForceTotals& tally) {
-  detail::disk_scatter_range<Slots>(k1 - k0, I + k0, J + k0, Slots ? SI + k0 : nullptr,
-                                    Slots ? SJ + k0 : nullptr, f.disk_pack.data(), p.x.data(),
-                                    p.y.data(), b, ox, oy, tally);
+// The sums of pairs [k0, k1) of (I, J), which index both pk and the sums.
+SHEARJAM_MULTIVERSION void disk_range(std::size_t k0, std::size_t k1, const std::int32_t* I,
+                                      const std::int32_t* J, const PackedDisk* pk, ImageBox b,
+                                      double* ox, double* oy, ForceTotals& tally) {
+  detail::disk_scatter_range(k1 - k0, I + k0, J + k0, pk, b, ox, oy, tally);
 }
 
-template <bool Slots>
-SHEARJAM_MULTIVERSION void
-rod_range(std::size_t k0, std::size_t k1, const std::int32_t* I, const std::int32_t* J,
-          const std::int32_t* SI, const std::int32_t* SJ, const Particles& p, const ForceField& f,
-          ImageBox b, double* ox, double* oy, double* ot, ForceTotals& tally) {
-  detail::rod_scatter_range<Slots>(k1 - k0, I + k0, J + k0, Slots ? SI + k0 : nullptr,
-                                   Slots ? SJ + k0 : nullptr, f.pack.data(), p.R.data(), b, ox, oy,
-                                   ot, tally);
+SHEARJAM_MULTIVERSION void rod_range(std::size_t k0, std::size_t k1, const std::int32_t* I,
+                                     const std::int32_t* J, const PackedParticle* pk, ImageBox b,
+                                     double* ox, double* oy, double* ot, ForceTotals& tally) {
+  detail::rod_scatter_range(k1 - k0, I + k0, J + k0, pk, b, ox, oy, ot, tally);
+}
+
+// A blow-up's pair reported by a kernel in its own indices, mapped to particles.
+template <class Map> void report_particles(ForceTotals& tally, Map&& particle) {
+  if (tally.crossed == 0) return;
+  tally.crossed_i = particle(tally.crossed_i);
+  tally.crossed_j = particle(tally.crossed_j);
 }
 
 // fn(i0, i1) on each run of consecutive chunks of block t, particles [i0, i1): a block is two
@@ -76,48 +75,75 @@ template <class F> void for_block_runs(const BlockSplit& s, std::size_t t, std::
   }
 }
 
-// Block t: its packed inputs and zeroed sums, per run of consecutive chunks, just before its
-// pairs read them (in this core's L2, not fetched back from L3 or memory as after one packing
-// pass over every particle: N = 262144, 8-16 MB of records), its own pairs, and its slots
-// zeroed for the groups to come.
-void run_block(std::size_t t, const Particles& p, ImageBox b, ForceField& f) {
+// Block t on scratch w (the running thread's): its packed inputs, per run of consecutive
+// chunks, and its own pairs summed into zeroed sums, all in the block's local numbering in
+// block-sized scratch that stays in this core's L2; the sums copied to the block's particles
+// (the same additions from +0 in the same order as into the particle arrays: the same bits),
+// the slots' packed inputs copied from the scratch, and the slot sums zeroed for the groups to
+// come. (Packed into arrays of N instead, the records were written back to memory and fetched
+// again by the second stage: 64 B per disk and 128 B per rod per evaluation at large N.)
+void run_block(std::size_t t, std::size_t w, const Particles& p, ImageBox b, ForceField& f) {
   const BlockSplit& s = f.split;
-  const std::size_t n = p.size();
+  const std::size_t n = p.size(), o = w * f.block_particles;
   ForceTotals& tally = f.tally[t];
   const bool torques = !torques_stay_zero(f);
+  PackedDisk* dk = f.disks ? f.block_disk_pack.data() + o : nullptr;
+  PackedParticle* rk = f.disks ? nullptr : f.block_pack.data() + o;
+  double *lx = f.block_fx.data() + o, *ly = f.block_fy.data() + o, *lt = f.block_tau.data() + o;
+  std::size_t m = 0; // the block's particles
   for_block_runs(s, t, n, [&](std::size_t i0, std::size_t i1) {
-    f.disks ? prepare_disks(i0, i1 - i0, p, f) : prepare_rods(i0, i1 - i0, p, f);
-    std::fill(f.fx.begin() + i0, f.fx.begin() + i1, 0.0);
-    std::fill(f.fy.begin() + i0, f.fy.begin() + i1, 0.0);
-    if (torques) std::fill(f.tau.begin() + i0, f.tau.begin() + i1, 0.0);
+    f.disks ? prepare_disks(i0, i1 - i0, p, dk + m) : prepare_rods(i0, i1 - i0, p, f, rk + m);
+    m += i1 - i0;
   });
-  const auto q0 = static_cast<std::ptrdiff_t>(s.slot_start[t]),
-             q1 = static_cast<std::ptrdiff_t>(s.slot_start[t + 1]);
-  std::fill(f.cfx.begin() + q0, f.cfx.begin() + q1, 0.0);
-  std::fill(f.cfy.begin() + q0, f.cfy.begin() + q1, 0.0);
-  if (torques) std::fill(f.ctau.begin() + q0, f.ctau.begin() + q1, 0.0);
+  std::fill(lx, lx + m, 0.0);
+  std::fill(ly, ly + m, 0.0);
+  if (!f.disks) std::fill(lt, lt + m, 0.0);
   const auto k0 = static_cast<std::size_t>(s.own_start[t]),
              k1 = static_cast<std::size_t>(s.own_start[t + 1]);
   if (f.disks)
-    disk_range<false>(k0, k1, s.own_first.data(), s.own_nbr.data(), nullptr, nullptr, p, f, b,
-                      f.fx.data(), f.fy.data(), tally);
+    disk_range(k0, k1, s.own_first.data(), s.own_nbr.data(), dk, b, lx, ly, tally);
   else
-    rod_range<false>(k0, k1, s.own_first.data(), s.own_nbr.data(), nullptr, nullptr, p, f, b,
-                     f.fx.data(), f.fy.data(), f.tau.data(), tally);
+    rod_range(k0, k1, s.own_first.data(), s.own_nbr.data(), rk, b, lx, ly, lt, tally);
+  report_particles(tally, [&](std::int32_t l) { return s.particle_of(t, l); });
+  std::size_t l = 0;
+  for_block_runs(s, t, n, [&](std::size_t i0, std::size_t i1) {
+    const std::size_t r = i1 - i0;
+    std::copy(lx + l, lx + l + r, f.fx.begin() + static_cast<std::ptrdiff_t>(i0));
+    std::copy(ly + l, ly + l + r, f.fy.begin() + static_cast<std::ptrdiff_t>(i0));
+    if (!f.disks)
+      std::copy(lt + l, lt + l + r, f.tau.begin() + static_cast<std::ptrdiff_t>(i0));
+    else if (torques)
+      std::fill(f.tau.begin() + static_cast<std::ptrdiff_t>(i0),
+                f.tau.begin() + static_cast<std::ptrdiff_t>(i1), 0.0);
+    l += r;
+  });
+  const auto q0 = static_cast<std::size_t>(s.slot_start[t]),
+             q1 = static_cast<std::size_t>(s.slot_start[t + 1]);
+  const std::int32_t* loc = s.slot_local.data();
+  if (f.disks)
+    for (std::size_t q = q0; q < q1; ++q) f.slot_disk_pack[q] = dk[loc[q]];
+  else
+    for (std::size_t q = q0; q < q1; ++q) f.slot_pack[q] = rk[loc[q]];
+  const auto c0 = static_cast<std::ptrdiff_t>(q0), c1 = static_cast<std::ptrdiff_t>(q1);
+  std::fill(f.cfx.begin() + c0, f.cfx.begin() + c1, 0.0);
+  std::fill(f.cfy.begin() + c0, f.cfy.begin() + c1, 0.0);
+  if (torques) std::fill(f.ctau.begin() + c0, f.ctau.begin() + c1, 0.0);
 }
 
-// Group g's pairs into their slots (both blocks must have run).
-void run_group(std::size_t g, const Particles& p, ImageBox b, ForceField& f) {
+// Group g's pairs into their slots, from the slots' packed inputs (both blocks must have run).
+void run_group(std::size_t g, ImageBox b, ForceField& f) {
   const BlockSplit& s = f.split;
   const auto k0 = static_cast<std::size_t>(s.g_start[g]),
              k1 = static_cast<std::size_t>(s.g_start[g + 1]);
   ForceTotals& tally = f.tally[s.blocks + g];
   if (f.disks)
-    disk_range<true>(k0, k1, s.x_first.data(), s.x_nbr.data(), s.x_sfirst.data(), s.x_snbr.data(),
-                     p, f, b, f.cfx.data(), f.cfy.data(), tally);
+    disk_range(k0, k1, s.x_sfirst.data(), s.x_snbr.data(), f.slot_disk_pack.data(), b, f.cfx.data(),
+               f.cfy.data(), tally);
   else
-    rod_range<true>(k0, k1, s.x_first.data(), s.x_nbr.data(), s.x_sfirst.data(), s.x_snbr.data(),
-                    p, f, b, f.cfx.data(), f.cfy.data(), f.ctau.data(), tally);
+    rod_range(k0, k1, s.x_sfirst.data(), s.x_snbr.data(), f.slot_pack.data(), b, f.cfx.data(),
+              f.cfy.data(), f.ctau.data(), tally);
+  report_particles(tally,
+                   [&](std::int32_t q) { return s.slot_particle[static_cast<std::size_t>(q)]; });
 }
 
 // Block q's forces made final (own sum + its slots, other block increasing), then the
@@ -162,10 +188,10 @@ void run_share(std::size_t t, std::size_t T, const Particles& p, ImageBox b, For
   const BlockSplit& s = f.split;
   const std::size_t B = s.blocks;
   for (std::size_t k = first_block(t, T, B); k < first_block(t + 1, T, B); ++k) {
-    run_block(k, p, b, f);
+    run_block(k, t, p, b, f);
     for (auto g = static_cast<std::size_t>(s.hi_start[k]);
          g < static_cast<std::size_t>(s.hi_start[k + 1]); ++g)
-      if (!across_threads(s, g, T)) run_group(g, p, b, f); // hi = k is this thread's
+      if (!across_threads(s, g, T)) run_group(g, b, f); // hi = k is this thread's
     for (std::int32_t r = s.fin_start[k]; r < s.fin_start[k + 1]; ++r) {
       const auto q = static_cast<std::size_t>(s.fin_block[r]);
       if (inner(s, q, T)) finish_block(q, p.size(), f, then);
@@ -197,7 +223,7 @@ void run_team(std::size_t T, const Particles& p, ImageBox b, ForceField& f, cons
       // the groups across threads: no two share a slot, so any thread, any order
 #pragma omp for schedule(dynamic, 1)
       for (std::size_t g = 0; g < G; ++g)
-        if (across_threads(s, g, T)) run_group(g, p, b, f);
+        if (across_threads(s, g, T)) run_group(g, b, f);
       // then the blocks that waited for them, each on the thread that ran it
       for (std::size_t t = 0; t < T; ++t) {
         if (team == T && t != me) continue;
@@ -229,10 +255,19 @@ void compute_forces_blocks(const Particles& p, const Box& box, const NeighborLis
   if (f.cfx.size() < nslot)
     for (auto* v : {&f.cfx, &f.cfy, &f.ctau}) v->resize(nslot);
   f.tally.assign(B + G, ForceTotals{});
-  if (!f.disks && f.pack.size() != n) f.pack.resize(n); // once per run, not per step
-  if (f.disks && f.disk_pack.size() != n) f.disk_pack.resize(n);
   const ImageBox b = box.image();
   const auto T = static_cast<std::size_t>(std::max(1, f.threads));
+  // the scratch: once per run, not per step (resize only grows)
+  const std::size_t scratch = T * f.block_particles;
+  if (f.disks) {
+    if (f.block_disk_pack.size() < scratch) f.block_disk_pack.resize(scratch);
+    if (f.slot_disk_pack.size() < nslot) f.slot_disk_pack.resize(nslot);
+  } else {
+    if (f.block_pack.size() < scratch) f.block_pack.resize(scratch);
+    if (f.slot_pack.size() < nslot) f.slot_pack.resize(nslot);
+  }
+  if (f.block_fx.size() < scratch)
+    for (auto* v : {&f.block_fx, &f.block_fy, &f.block_tau}) v->resize(scratch);
   // one thread: the share alone, without a parallel region, whose join libgomp ends with a
   // system call (3-6% of a step at N = 16384 here: docs/performance.md, session 15)
   if (T == 1)

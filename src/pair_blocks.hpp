@@ -63,8 +63,8 @@ __attribute__((always_inline)) inline V4 load4(const void* p) {
   return v;
 }
 
-// The packed inputs of disks [i0, i1) (see PackedDisk): eight disks' columns transposed into
-// their rows at a time, the rest one by one.
+// The packed inputs of disks [i0, i1) (see PackedDisk) into pk[0 .. i1 - i0): eight disks'
+// columns transposed into their rows at a time, the rest one by one.
 __attribute__((always_inline)) inline void
 pack_disks(std::size_t i0, std::size_t i1, const double* __restrict x, const double* __restrict y,
            const double* __restrict R, PackedDisk* __restrict pk) {
@@ -74,9 +74,9 @@ pack_disks(std::size_t i0, std::size_t i1, const double* __restrict x, const dou
     const V8 cols[8] = {load8(x + i), load8(y + i), load8(R + i), zero, zero, zero, zero, zero};
     V8 rows[8];
     transpose8<8>(cols, rows);
-    for (int q = 0; q < 8; ++q) std::memcpy(&pk[i + q], &rows[q], sizeof(PackedDisk));
+    for (int q = 0; q < 8; ++q) std::memcpy(&pk[i - i0 + q], &rows[q], sizeof(PackedDisk));
   }
-  for (; i < i1; ++i) pk[i] = {x[i], y[i], R[i], 0.0};
+  for (; i < i1; ++i) pk[i - i0] = {x[i], y[i], R[i], 0.0};
 }
 
 // Columns x, y, R of the packed disks pk[idx[0..7]]: two 32-byte rows per register, then two
@@ -134,12 +134,12 @@ disk_block(std::size_t m, const std::int32_t* __restrict I, const std::int32_t* 
   return coincident;
 }
 
-// The first coincident pair of a block in pair order, counted into tot (a blow-up: no normal).
+// The first coincident pair of a block in pair order, counted into tot (a blow-up: no normal);
+// its indices are the block's (I, J), which the caller maps to particles if they differ.
 inline void locate_coincident(std::size_t m, const std::int32_t* I, const std::int32_t* J,
-                              const double* x, const double* y, ImageBox b,
-                              ForceTotals& tot) {
+                              const PackedDisk* pk, ImageBox b, ForceTotals& tot) {
   for (std::size_t q = 0; q < m; ++q) {
-    double dx = x[I[q]] - x[J[q]], dy = y[I[q]] - y[J[q]];
+    double dx = pk[I[q]].x - pk[J[q]].x, dy = pk[I[q]].y - pk[J[q]].y;
     Box::minimum_image(dx, dy, b);
     if (dx * dx + dy * dy == 0.0 && tot.crossed++ == 0) {
       tot.crossed_i = I[q];
@@ -155,8 +155,8 @@ struct RodScratch {
   alignas(64) double flag[kPairBlock]; // 0: no contact, 1: contact, 2: redo with pair_force
 };
 
-// The packed inputs of particles [i0, i1) (see PackedParticle): eight particles' columns
-// transposed into their eight rows at a time, the rest one by one.
+// The packed inputs of particles [i0, i1) (see PackedParticle) into pk[0 .. i1 - i0): eight
+// particles' columns transposed into their eight rows at a time, the rest one by one.
 __attribute__((always_inline)) inline void
 pack_rods(std::size_t i0, std::size_t i1, const double* __restrict x, const double* __restrict y,
           const double* __restrict ux, const double* __restrict uy, const double* __restrict a,
@@ -168,9 +168,9 @@ pack_rods(std::size_t i0, std::size_t i1, const double* __restrict x, const doub
                         load8(a + i),  load8(R + i), zero,          zero};
     V8 rows[8];
     transpose8<8>(cols, rows);
-    for (int q = 0; q < 8; ++q) std::memcpy(&pk[i + q], &rows[q], sizeof(V8));
+    for (int q = 0; q < 8; ++q) std::memcpy(&pk[i - i0 + q], &rows[q], sizeof(V8));
   }
-  for (; i < i1; ++i) pk[i] = {x[i], y[i], ux[i], uy[i], a[i], R[i], 0.0, 0.0};
+  for (; i < i1; ++i) pk[i - i0] = {x[i], y[i], ux[i], uy[i], a[i], R[i], 0.0, 0.0};
 }
 
 // Columns x, y, ux, uy, a, R of the packed rows pk[idx[0..7]], instead of 48 lane-by-lane loads.

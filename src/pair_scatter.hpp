@@ -5,10 +5,12 @@
 // grouped by it). Used by the serial evaluation of the whole list (forces.cpp) and by the
 // blocks of a large system (forces_blocks.cpp). Private to src/.
 //
-// Geometry comes from the particle indices I, J; the sums go to the arrays at SI, SJ. Slots =
-// false: SI = I and SJ = J (the whole list, a block's own pairs); true: the compact slots of the
-// pairs between blocks (block_split.hpp). The arrays must hold the sums to add to (zero at the
-// start of an evaluation).
+// I, J index both the packed inputs pk and the sums fx, fy (tau): the particles of the whole
+// list (forces.cpp), the local numbering of one block and its block-sized scratch, or the
+// slots of the pairs between blocks and their compact records and sums (forces_blocks.cpp,
+// block_split.hpp). The sums must hold what to add to (zero at the start of an evaluation). A
+// blow-up is reported in tot with the indices I, J of the pair; a caller whose indices are not
+// particles maps them.
 #include "pair_blocks.hpp"
 
 #pragma GCC diagnostic push
@@ -16,29 +18,24 @@
 
 namespace shearjam::detail {
 
-template <bool Slots>
 __attribute__((always_inline)) inline void
 disk_scatter_range(std::size_t np, const std::int32_t* __restrict first,
-                   const std::int32_t* __restrict nbr, const std::int32_t* __restrict sfirst,
-                   const std::int32_t* __restrict snbr, const PackedDisk* __restrict pk,
-                   const double* x, const double* y, ImageBox b, double* fx, double* fy,
-                   ForceTotals& tot) {
+                   const std::int32_t* __restrict nbr, const PackedDisk* __restrict pk, ImageBox b,
+                   double* fx, double* fy, ForceTotals& tot) {
   constexpr std::size_t B = kPairBlock;
   alignas(64) double bgx[B], bgy[B];
   for (std::size_t k0 = 0; k0 < np; k0 += B) {
     const std::size_t m = std::min(B, np - k0);
     const std::int32_t* __restrict I = first + k0, * __restrict J = nbr + k0;
-    const std::int32_t* __restrict SI = Slots ? sfirst + k0 : I, * __restrict SJ =
-                                                                     Slots ? snbr + k0 : J;
     const std::int64_t coincident = disk_block(m, I, J, pk, b, bgx, bgy);
-    // The first particle's sum is carried in registers while SI[q] stays the same: the same
-    // additions in the same order as fx[SI[q]] += gx, without a store-to-load chain through
+    // The first particle's sum is carried in registers while I[q] stays the same: the same
+    // additions in the same order as fx[I[q]] += gx, without a store-to-load chain through
     // memory (6% of a step).
-    std::int32_t cur = SI[0];
+    std::int32_t cur = I[0];
     double sx = fx[cur], sy = fy[cur];
     for (std::size_t q = 0; q < m; ++q) {
       const double gx = bgx[q], gy = bgy[q];
-      const std::int32_t i = SI[q];
+      const std::int32_t i = I[q];
       if (i != cur) {
         fx[cur] = sx;
         fy[cur] = sy;
@@ -48,40 +45,35 @@ disk_scatter_range(std::size_t np, const std::int32_t* __restrict first,
       }
       sx += gx;
       sy += gy;
-      fx[SJ[q]] -= gx;
-      fy[SJ[q]] -= gy;
+      fx[J[q]] -= gx;
+      fy[J[q]] -= gy;
     }
     fx[cur] = sx;
     fy[cur] = sy;
     if (coincident > 0) [[unlikely]]
-      locate_coincident(m, I, J, x, y, b, tot);
+      locate_coincident(m, I, J, pk, b, tot);
   }
 }
 
 // Rods: a pair with nearly parallel spines (the side-side midpoint rule) or crossed spines is
 // redone by the scalar kernel in the scatter pass, so every number equals pair_force's.
-template <bool Slots>
 __attribute__((always_inline)) inline void
 rod_scatter_range(std::size_t np, const std::int32_t* __restrict first,
-                  const std::int32_t* __restrict nbr, const std::int32_t* __restrict sfirst,
-                  const std::int32_t* __restrict snbr, const PackedParticle* __restrict pk,
-                  const double* __restrict R, ImageBox b, double* fx, double* fy, double* tau,
-                  ForceTotals& tot) {
+                  const std::int32_t* __restrict nbr, const PackedParticle* __restrict pk,
+                  ImageBox b, double* fx, double* fy, double* tau, ForceTotals& tot) {
   constexpr std::size_t B = kPairBlock;
   RodScratch s;
   alignas(64) double bfx[B], bfy[B], bti[B], btj[B];
   for (std::size_t k0 = 0; k0 < np; k0 += B) {
     const std::size_t m = std::min(B, np - k0);
     const std::int32_t* __restrict I = first + k0, * __restrict J = nbr + k0;
-    const std::int32_t* __restrict SI = Slots ? sfirst + k0 : I, * __restrict SJ =
-                                                                     Slots ? snbr + k0 : J;
     rod_load(m, I, J, pk, s);
     rod_block(static_cast<int>(m), b, s.dx, s.dy, s.uxi, s.uyi, s.uxj, s.uyj, s.ai, s.aj, s.d, bfx,
               bfy, bti, btj, s.flag);
-    std::int32_t cur = SI[0];
+    std::int32_t cur = I[0];
     double sx = fx[cur], sy = fy[cur], st = tau[cur];
     for (std::size_t q = 0; q < m; ++q) {
-      const std::int32_t si = SI[q], sj = SJ[q];
+      const std::int32_t si = I[q], sj = J[q];
       if (si != cur) {
         fx[cur] = sx, fy[cur] = sy, tau[cur] = st;
         cur = si;
@@ -90,10 +82,10 @@ rod_scatter_range(std::size_t np, const std::int32_t* __restrict first,
       double gx = bfx[q], gy = bfy[q], ti = bti[q], tj = btj[q];
       if (s.flag[q] == 2.0) [[unlikely]] {
         bool crossed = false;
-        if (!rod_redo(s, q, R[I[q]], R[J[q]], gx, gy, ti, tj, crossed)) {
+        if (!rod_redo(s, q, pk[si].R, pk[sj].R, gx, gy, ti, tj, crossed)) {
           if (crossed && tot.crossed++ == 0) {
-            tot.crossed_i = I[q];
-            tot.crossed_j = J[q];
+            tot.crossed_i = si;
+            tot.crossed_j = sj;
           }
           continue;
         }

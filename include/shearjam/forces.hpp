@@ -52,10 +52,16 @@ struct ForceField {
   int threads = 1;
   std::size_t parallel_min = 8192;             // = kParallelMin (parallel.hpp); tests lower it
   std::size_t block_particles = kBlockParticles; // block_split.hpp; tests lower it
-  std::vector<PackedParticle> pack; // rods' forces-only kernels (resized once, not per step)
-  std::vector<PackedDisk> disk_pack; // disks' forces-only kernels (resized once)
+  std::vector<PackedParticle> pack; // rods' serial forces-only kernels (resized once, not per step)
+  std::vector<PackedDisk> disk_pack; // disks' serial forces-only kernels (resized once)
   BlockSplit split;                  // the list by blocks (rebuilt with the list)
   std::vector<double> cfx, cfy, ctau; // per boundary slot: sums of the pairs between blocks
+  // The evaluations by blocks' scratch (forces_blocks.cpp): per thread, one block's packed
+  // inputs and sums in its local numbering (block_particles each), which stay in the core's L2
+  // instead of arrays of N streamed through memory; per slot, its particle's packed inputs.
+  std::vector<PackedParticle> block_pack, slot_pack;
+  std::vector<PackedDisk> block_disk_pack, slot_disk_pack;
+  std::vector<double> block_fx, block_fy, block_tau;
   std::vector<ForceTotals> tally;     // per-task blow-up counts
   void resize(std::size_t n) {
     for (auto* v : {&fx, &fy, &tau, &ux, &uy}) v->assign(n, 0.0);

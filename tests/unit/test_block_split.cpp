@@ -50,6 +50,9 @@ void check_split(const NeighborList& nl, std::size_t n, std::size_t block) {
       }
     }
   for (std::size_t i = 0; i < n; ++i) ASSERT_EQ(seen[i], 1) << i;
+  // the local numbering by definition: a block's particles counted in increasing index
+  std::vector<std::int32_t> local(n), count(s.blocks, 0);
+  for (std::size_t i = 0; i < n; ++i) local[i] = count[blk[i]]++;
   // pairs: the list's own pairs of each block and the pairs between, each in list order
   std::vector<std::vector<std::pair<int, int>>> own(s.blocks);
   // the pairs between blocks by definition: group (hi, lo) -> its pairs in list order; each
@@ -70,8 +73,11 @@ void check_split(const NeighborList& nl, std::size_t n, std::size_t block) {
     ASSERT_EQ(static_cast<std::size_t>(s.own_start[b + 1] - s.own_start[b]), own[b].size());
     for (std::size_t q = 0; q < own[b].size(); ++q) {
       const std::size_t k = static_cast<std::size_t>(s.own_start[b]) + q;
-      EXPECT_EQ(s.own_first[k], own[b][q].first);
-      EXPECT_EQ(s.own_nbr[k], own[b][q].second);
+      // local indices: the particle's place among its block's particles in increasing order
+      EXPECT_EQ(s.particle_of(b, s.own_first[k]), own[b][q].first);
+      EXPECT_EQ(s.particle_of(b, s.own_nbr[k]), own[b][q].second);
+      EXPECT_EQ(s.own_first[k], local[static_cast<std::size_t>(own[b][q].first)]);
+      EXPECT_EQ(s.own_nbr[k], local[static_cast<std::size_t>(own[b][q].second)]);
     }
   }
   // slots: (block, particle, other block) in increasing order
@@ -84,6 +90,7 @@ void check_split(const NeighborList& nl, std::size_t n, std::size_t block) {
         slot_base[i] = nslot;
         for (std::size_t o = 0; o < others[i].size(); ++o) {
           ASSERT_LT(nslot, s.slot_particle.size());
+          EXPECT_EQ(s.slot_local[nslot], local[i]);
           EXPECT_EQ(s.slot_particle[nslot++], static_cast<std::int32_t>(i));
         }
       }
