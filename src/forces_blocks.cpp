@@ -80,8 +80,9 @@ template <class F> void for_block_runs(const BlockSplit& s, std::size_t t, std::
 // block-sized scratch that stays in this core's L2; the sums copied to the block's particles
 // (the same additions from +0 in the same order as into the particle arrays: the same bits),
 // the slots' packed inputs copied from the scratch, and the slot sums zeroed for the groups to
-// come. (Packed into arrays of N instead, the records were written back to memory and fetched
-// again by the second stage: 64 B per disk and 128 B per rod per evaluation at large N.)
+// come. (Packed into arrays of N instead, as up to 0.3.6, the records were written back to
+// memory and read again by the pairs between blocks half a sweep later: 64 B per disk and
+// 128 B per rod per evaluation at large N; docs/performance.md, session 19.)
 void run_block(std::size_t t, std::size_t w, const Particles& p, ImageBox b, ForceField& f) {
   const BlockSplit& s = f.split;
   const std::size_t n = p.size(), o = w * f.block_particles;
