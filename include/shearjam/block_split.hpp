@@ -49,7 +49,9 @@ struct BlockSplit {
   std::vector<std::int32_t> own_start; // block b's own pairs: [own_start[b], own_start[b+1])
   // the own pairs, block by block, in each block's local numbering (particle_of)
   std::vector<std::int32_t> own_first, own_nbr;
-  // the pairs between blocks, group by group (particle indices, and their particles' slots)
+  // the pairs between blocks, group by group: their particles (x_first, x_nbr; what the slots
+  // are built from) and their particles' slots (x_sfirst, x_snbr; all the kernels read, with
+  // the slots' packed records)
   std::vector<std::int32_t> x_first, x_nbr, x_sfirst, x_snbr;
   // group g: blocks g_lo[g] < g_hi[g], pairs [g_start[g], g_start[g+1]) of the x_ arrays;
   // the groups of hi = k are [hi_start[k], hi_start[k+1])
