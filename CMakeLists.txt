@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(shearjam VERSION 0.3.7 LANGUAGES C CXX)
+project(shearjam VERSION 0.3.8 LANGUAGES C CXX)
 
 option(SHEARJAM_BUILD_TESTS "Build the unit and validation tests" ON)
 option(SHEARJAM_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
@@ -49,6 +49,7 @@ add_library(shearjam_core
   src/neighbor_list.cpp
   src/forces.cpp
   src/forces_blocks.cpp
+  src/forces_one_sweep.cpp
   src/block_split.cpp
   src/schedule.cpp
   src/oscillatory.cpp

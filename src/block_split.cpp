@@ -172,6 +172,19 @@ void finish_order(BlockSplit& s) {
   std::vector<std::int32_t> fill(s.fin_start.begin(), s.fin_start.end() - 1);
   for (std::size_t q = 0; q < nb; ++q)
     s.fin_block[static_cast<std::size_t>(fill[last(q)]++)] = static_cast<std::int32_t>(q);
+  // each block's groups, increasing
+  s.block_group_start.assign(nb + 1, 0);
+  for (std::size_t g = 0; g < s.groups(); ++g) {
+    ++s.block_group_start[static_cast<std::size_t>(s.g_lo[g]) + 1];
+    ++s.block_group_start[static_cast<std::size_t>(s.g_hi[g]) + 1];
+  }
+  for (std::size_t b = 0; b < nb; ++b) s.block_group_start[b + 1] += s.block_group_start[b];
+  s.block_group.resize(2 * s.groups());
+  fill.assign(s.block_group_start.begin(), s.block_group_start.end() - 1);
+  for (std::size_t g = 0; g < s.groups(); ++g)
+    for (const std::int32_t b : {s.g_lo[g], s.g_hi[g]})
+      s.block_group[static_cast<std::size_t>(fill[static_cast<std::size_t>(b)]++)] =
+          static_cast<std::int32_t>(g);
 }
 
 } // namespace

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <omp.h>
 
+#include "forces_blocks.hpp"
 #include "pair_scatter.hpp"
 #include "shearjam/block_split.hpp"
 #include "shearjam/forces.hpp"
@@ -19,6 +20,7 @@
 #include "shearjam/trig.hpp"
 
 namespace shearjam {
+using namespace detail;
 namespace {
 
 // Whether the torques need no zero fill: an owner that knows its particles are all disks
@@ -63,17 +65,83 @@ template <class Map> void report_particles(ForceTotals& tally, Map&& particle) {
   tally.crossed_j = particle(tally.crossed_j);
 }
 
-// fn(i0, i1) on each run of consecutive chunks of block t, particles [i0, i1): a block is two
-// runs (one per half of the index range, chunk_at), so a pass over them streams.
-template <class F> void for_block_runs(const BlockSplit& s, std::size_t t, std::size_t n, F&& fn) {
-  for (std::int32_t q = s.chunk_start[t]; q < s.chunk_start[t + 1];) {
-    std::int32_t r = q + 1;
-    while (r < s.chunk_start[t + 1] && s.chunk_list[r] == s.chunk_list[r - 1] + 1) ++r;
-    fn(static_cast<std::size_t>(s.chunk_list[q]) * kParticleChunk,
-       std::min(n, static_cast<std::size_t>(s.chunk_list[r - 1] + 1) * kParticleChunk));
-    q = r;
+// The blocks of thread t of T: [first_block(t), first_block(t + 1)), consecutive, so that a
+// thread's blocks are one band of the box and most groups have both blocks on one thread.
+std::size_t first_block(std::size_t t, std::size_t T, std::size_t B) { return t * B / T; }
+std::size_t owner(std::size_t q, std::size_t T, std::size_t B) { return ((q + 1) * T - 1) / B; }
+
+// Whether group g's two blocks are on different threads (then it waits for the barrier).
+bool across_threads(const BlockSplit& s, std::size_t g, std::size_t T) {
+  return owner(static_cast<std::size_t>(s.g_lo[g]), T, s.blocks) !=
+         owner(static_cast<std::size_t>(s.g_hi[g]), T, s.blocks);
+}
+
+// Whether every group of block q has both blocks on q's thread.
+bool inner(const BlockSplit& s, std::size_t q, std::size_t T) {
+  if (s.max_partner[q] < 0) return true;
+  const std::size_t t = owner(q, T, s.blocks);
+  return owner(static_cast<std::size_t>(s.min_partner[q]), T, s.blocks) == t &&
+         owner(static_cast<std::size_t>(s.max_partner[q]), T, s.blocks) == t;
+}
+
+// One thread's share: its blocks in order, each followed by the groups it completes whose
+// other block is this thread's too, and by the blocks whose forces are then final (their
+// data still in cache). Blocks with a group across threads wait for the second phase.
+void run_share(std::size_t t, std::size_t T, const Particles& p, ImageBox b, ForceField& f,
+               const ChunkPass* then) {
+  const BlockSplit& s = f.split;
+  const std::size_t B = s.blocks;
+  for (std::size_t k = first_block(t, T, B); k < first_block(t + 1, T, B); ++k) {
+    run_block(k, t, p, b, f, f.tally.data());
+    for (auto g = static_cast<std::size_t>(s.hi_start[k]);
+         g < static_cast<std::size_t>(s.hi_start[k + 1]); ++g)
+      if (!across_threads(s, g, T)) run_group(g, b, f, f.tally.data()); // hi = k is this thread's
+    for (std::int32_t r = s.fin_start[k]; r < s.fin_start[k + 1]; ++r) {
+      const auto q = static_cast<std::size_t>(s.fin_block[r]);
+      if (inner(s, q, T)) finish_block(q, p.size(), f, then);
+    }
   }
 }
+
+// T > 1 threads: each its share, then (if any group is across threads) those groups after one
+// barrier and the blocks that waited for them.
+void run_team(std::size_t T, const Particles& p, ImageBox b, ForceField& f, const ChunkPass* then) {
+  const BlockSplit& s = f.split;
+  const std::size_t n = p.size(), B = s.blocks, G = s.groups();
+  // groups across threads: the same answer on every thread of the team
+  bool across = false;
+  for (std::size_t g = 0; g < G && !across; ++g) across = across_threads(s, g, T);
+#pragma omp parallel num_threads(static_cast<int>(T))
+  {
+    // (a team smaller than asked for, e.g. inside another parallel region: thread 0 runs every
+    // share, so the work and its order stay those of T threads)
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
+    const auto me = static_cast<std::size_t>(omp_get_thread_num());
+    if (team == T) {
+      run_share(me, T, p, b, f, then);
+    } else if (me == 0) {
+      for (std::size_t t = 0; t < T; ++t) run_share(t, T, p, b, f, then);
+    }
+    if (across) {
+#pragma omp barrier
+      // the groups across threads: no two share a slot, so any thread, any order
+#pragma omp for schedule(dynamic, 1)
+      for (std::size_t g = 0; g < G; ++g)
+        if (across_threads(s, g, T)) run_group(g, b, f, f.tally.data());
+      // then the blocks that waited for them, each on the thread that ran it
+      for (std::size_t t = 0; t < T; ++t) {
+        if (team == T && t != me) continue;
+        if (team != T && me != 0) break;
+        for (std::size_t q = first_block(t, T, B); q < first_block(t + 1, T, B); ++q)
+          if (!inner(s, q, T)) finish_block(q, n, f, then);
+      }
+    }
+  }
+}
+
+} // namespace
+
+namespace detail {
 
 // Block t on scratch w (the running thread's): its packed inputs, per run of consecutive
 // chunks, and its own pairs summed into zeroed sums, all in the block's local numbering in
@@ -83,10 +151,11 @@ template <class F> void for_block_runs(const BlockSplit& s, std::size_t t, std::
 // come. (Packed into arrays of N instead, as up to 0.3.6, the records were written back to
 // memory and read again by the pairs between blocks half a sweep later: 64 B per disk and
 // 128 B per rod per evaluation at large N; docs/performance.md, session 19.)
-void run_block(std::size_t t, std::size_t w, const Particles& p, ImageBox b, ForceField& f) {
+void run_block(std::size_t t, std::size_t w, const Particles& p, ImageBox b, ForceField& f,
+               ForceTotals* tallies) {
   const BlockSplit& s = f.split;
   const std::size_t n = p.size(), o = w * f.block_particles;
-  ForceTotals& tally = f.tally[t];
+  ForceTotals& tally = tallies[t];
   const bool torques = !torques_stay_zero(f);
   PackedDisk* dk = f.disks ? f.block_disk_pack.data() + o : nullptr;
   PackedParticle* rk = f.disks ? nullptr : f.block_pack.data() + o;
@@ -132,11 +201,11 @@ void run_block(std::size_t t, std::size_t w, const Particles& p, ImageBox b, For
 }
 
 // Group g's pairs into their slots, from the slots' packed inputs (both blocks must have run).
-void run_group(std::size_t g, ImageBox b, ForceField& f) {
+void run_group(std::size_t g, ImageBox b, ForceField& f, ForceTotals* tallies) {
   const BlockSplit& s = f.split;
   const auto k0 = static_cast<std::size_t>(s.g_start[g]),
              k1 = static_cast<std::size_t>(s.g_start[g + 1]);
-  ForceTotals& tally = f.tally[s.blocks + g];
+  ForceTotals& tally = tallies[s.blocks + g];
   if (f.disks)
     disk_range(k0, k1, s.x_sfirst.data(), s.x_snbr.data(), f.slot_disk_pack.data(), b, f.cfx.data(),
                f.cfy.data(), tally);
@@ -162,89 +231,7 @@ void finish_block(std::size_t q, std::size_t n, ForceField& f, const ChunkPass* 
   if (then) for_block_runs(s, q, n, *then);
 }
 
-// The blocks of thread t of T: [first_block(t), first_block(t + 1)), consecutive, so that a
-// thread's blocks are one band of the box and most groups have both blocks on one thread.
-std::size_t first_block(std::size_t t, std::size_t T, std::size_t B) { return t * B / T; }
-std::size_t owner(std::size_t q, std::size_t T, std::size_t B) { return ((q + 1) * T - 1) / B; }
-
-// Whether group g's two blocks are on different threads (then it waits for the barrier).
-bool across_threads(const BlockSplit& s, std::size_t g, std::size_t T) {
-  return owner(static_cast<std::size_t>(s.g_lo[g]), T, s.blocks) !=
-         owner(static_cast<std::size_t>(s.g_hi[g]), T, s.blocks);
-}
-
-// Whether every group of block q has both blocks on q's thread.
-bool inner(const BlockSplit& s, std::size_t q, std::size_t T) {
-  if (s.max_partner[q] < 0) return true;
-  const std::size_t t = owner(q, T, s.blocks);
-  return owner(static_cast<std::size_t>(s.min_partner[q]), T, s.blocks) == t &&
-         owner(static_cast<std::size_t>(s.max_partner[q]), T, s.blocks) == t;
-}
-
-// One thread's share: its blocks in order, each followed by the groups it completes whose
-// other block is this thread's too, and by the blocks whose forces are then final (their
-// data still in cache). Blocks with a group across threads wait for the second phase.
-void run_share(std::size_t t, std::size_t T, const Particles& p, ImageBox b, ForceField& f,
-               const ChunkPass* then) {
-  const BlockSplit& s = f.split;
-  const std::size_t B = s.blocks;
-  for (std::size_t k = first_block(t, T, B); k < first_block(t + 1, T, B); ++k) {
-    run_block(k, t, p, b, f);
-    for (auto g = static_cast<std::size_t>(s.hi_start[k]);
-         g < static_cast<std::size_t>(s.hi_start[k + 1]); ++g)
-      if (!across_threads(s, g, T)) run_group(g, b, f); // hi = k is this thread's
-    for (std::int32_t r = s.fin_start[k]; r < s.fin_start[k + 1]; ++r) {
-      const auto q = static_cast<std::size_t>(s.fin_block[r]);
-      if (inner(s, q, T)) finish_block(q, p.size(), f, then);
-    }
-  }
-}
-
-// T > 1 threads: each its share, then (if any group is across threads) those groups after one
-// barrier and the blocks that waited for them.
-void run_team(std::size_t T, const Particles& p, ImageBox b, ForceField& f, const ChunkPass* then) {
-  const BlockSplit& s = f.split;
-  const std::size_t n = p.size(), B = s.blocks, G = s.groups();
-  // groups across threads: the same answer on every thread of the team
-  bool across = false;
-  for (std::size_t g = 0; g < G && !across; ++g) across = across_threads(s, g, T);
-#pragma omp parallel num_threads(static_cast<int>(T))
-  {
-    // (a team smaller than asked for, e.g. inside another parallel region: thread 0 runs every
-    // share, so the work and its order stay those of T threads)
-    const auto team = static_cast<std::size_t>(omp_get_num_threads());
-    const auto me = static_cast<std::size_t>(omp_get_thread_num());
-    if (team == T) {
-      run_share(me, T, p, b, f, then);
-    } else if (me == 0) {
-      for (std::size_t t = 0; t < T; ++t) run_share(t, T, p, b, f, then);
-    }
-    if (across) {
-#pragma omp barrier
-      // the groups across threads: no two share a slot, so any thread, any order
-#pragma omp for schedule(dynamic, 1)
-      for (std::size_t g = 0; g < G; ++g)
-        if (across_threads(s, g, T)) run_group(g, b, f);
-      // then the blocks that waited for them, each on the thread that ran it
-      for (std::size_t t = 0; t < T; ++t) {
-        if (team == T && t != me) continue;
-        if (team != T && me != 0) break;
-        for (std::size_t q = first_block(t, T, B); q < first_block(t + 1, T, B); ++q)
-          if (!inner(s, q, T)) finish_block(q, n, f, then);
-      }
-    }
-  }
-}
-
-} // namespace
-
-bool uses_blocks(const ForceField& f, std::size_t n) {
-  return n >= f.parallel_min && block_count(n, f.block_particles) > 1;
-}
-
-void compute_forces_blocks(const Particles& p, const Box& box, const NeighborList& nl,
-                           ForceField& f, ForceTotals& tot, const ChunkPass* then) {
-  tot = ForceTotals{};
+void prepare_blocks(const Particles& p, const NeighborList& nl, ForceField& f) {
   const std::size_t n = p.size();
   f.disks = field_disks(f, p);
   if (f.split.generation != nl.generation() || f.split.n != n ||
@@ -256,7 +243,6 @@ void compute_forces_blocks(const Particles& p, const Box& box, const NeighborLis
   if (f.cfx.size() < nslot)
     for (auto* v : {&f.cfx, &f.cfy, &f.ctau}) v->resize(nslot);
   f.tally.assign(B + G, ForceTotals{});
-  const ImageBox b = box.image();
   const auto T = static_cast<std::size_t>(std::max(1, f.threads));
   // the scratch: once per run, not per step (resize only grows)
   const std::size_t scratch = T * f.block_particles;
@@ -269,20 +255,38 @@ void compute_forces_blocks(const Particles& p, const Box& box, const NeighborLis
   }
   if (f.block_fx.size() < scratch)
     for (auto* v : {&f.block_fx, &f.block_fy, &f.block_tau}) v->resize(scratch);
-  // one thread: the share alone, without a parallel region, whose join libgomp ends with a
-  // system call (3-6% of a step at N = 16384 here: docs/performance.md, session 15)
-  if (T == 1)
-    run_share(0, 1, p, b, f, then);
-  else
-    run_team(T, p, b, f, then);
+}
+
+void collect_tallies(const std::vector<ForceTotals>& tallies, ForceTotals& tot) {
   // blow-ups: counted over every task; the first one in task order (blocks, then groups)
-  for (const ForceTotals& t : f.tally) {
+  for (const ForceTotals& t : tallies) {
     if (t.crossed > 0 && tot.crossed == 0) {
       tot.crossed_i = t.crossed_i;
       tot.crossed_j = t.crossed_j;
     }
     tot.crossed += t.crossed;
   }
+}
+
+} // namespace detail
+
+bool uses_blocks(const ForceField& f, std::size_t n) {
+  return n >= f.parallel_min && block_count(n, f.block_particles) > 1;
+}
+
+void compute_forces_blocks(const Particles& p, const Box& box, const NeighborList& nl,
+                           ForceField& f, ForceTotals& tot, const ChunkPass* then) {
+  tot = ForceTotals{};
+  prepare_blocks(p, nl, f);
+  const ImageBox b = box.image();
+  const auto T = static_cast<std::size_t>(std::max(1, f.threads));
+  // one thread: the share alone, without a parallel region, whose join libgomp ends with a
+  // system call (3-6% of a step at N = 16384 here: docs/performance.md, session 15)
+  if (T == 1)
+    run_share(0, 1, p, b, f, then);
+  else
+    run_team(T, p, b, f, then);
+  collect_tallies(f.tally, tot);
 }
 
 } // namespace shearjam

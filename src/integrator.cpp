@@ -159,18 +159,32 @@ void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample
   // arrays theta0, w1, w2 (+6% for disks at N = 16384: docs/performance.md, session 16).
   s.spin = disks_ && pure_rate_ == 0.0;
   s.w1 = disk_spin(rate);
+  if (one_sweep_ && threads_ == 1 && s.test.ok && uses_blocks(f_, p.size())) {
+    std::int64_t moved = 0;
+    ++sweeps_;
+    if (one_sweep(p, box, nl, n, s, rate, moved)) return;
+    ++sweeps_stopped_;
+    check_crossed(n); // the first evaluation's blow-up, as below
+    second_stage(p, box, nl, n, s, moved);
+    return;
+  }
   std::atomic<std::int64_t> moved{0};
   compute_forces_then(p, box, nl, f_, tot_, [&](std::size_t b, std::size_t e) {
-    if (s.spin)
-      velocities_disks<false>(p, mob_, f_, rate, b, e, vx1_.data() + b, vy1_.data() + b, nullptr);
-    else
-      velocities_chunk(p, mob_, f_, rate, pure_rate_, b, e, vx1_.data() + b, vy1_.data() + b,
-                       w1_.data() + b);
-    const std::int64_t m = predict(p, nl, s, b, e);
+    const std::int64_t m = first_pass(p, nl, s, rate, b, e);
     if (m > 0) moved.fetch_add(m, std::memory_order_relaxed);
   });
   check_crossed(n);
   second_stage(p, box, nl, n, s, moved.load());
+}
+
+std::int64_t Heun::first_pass(Particles& p, const NeighborList& nl, const Second& s, double rate,
+                              std::size_t b, std::size_t e) {
+  if (s.spin)
+    velocities_disks<false>(p, mob_, f_, rate, b, e, vx1_.data() + b, vy1_.data() + b, nullptr);
+  else
+    velocities_chunk(p, mob_, f_, rate, pure_rate_, b, e, vx1_.data() + b, vy1_.data() + b,
+                     w1_.data() + b);
+  return predict(p, nl, s, b, e);
 }
 
 void Heun::begin(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample,
@@ -260,6 +274,14 @@ SHEARJAM_MULTIVERSION std::size_t turn_constant(std::size_t n, double h, double 
   return nonfinite;
 }
 
+// The predictor again from q0 (q = lambda (q0 + dt v)): the bits predict_scaled gave q, for a
+// state whose corrector must be taken back (Heun::one_sweep).
+SHEARJAM_MULTIVERSION void repredict_scaled(std::size_t n, double dt, double lambda,
+                                            double* __restrict q, const double* __restrict q0,
+                                            const double* __restrict v) {
+  for (std::size_t i = 0; i < n; ++i) q[i] = lambda * (q0[i] + dt * v[i]);
+}
+
 // How many particles are outside the primary cell [0, Lx) x [0, Ly).
 SHEARJAM_MULTIVERSION std::size_t count_outside(std::size_t n, double Lx, double Ly,
                                                 const double* __restrict x,
@@ -316,9 +338,32 @@ void Heun::finish(Particles& p, Box& box, NeighborList& nl, std::int64_t n) {
   second_stage(p, box, nl, n, s, moved);
 }
 
+void Heun::correct(Particles& p, const Second& s, double rate2, double w2, std::size_t b,
+                   std::size_t e, bool turn, std::size_t& bad, std::size_t& out) const {
+  const double h = 0.5 * dt_, lx = s.lx, ly = s.ly;
+  for (std::size_t c = b; c < e; c += kRateScratch) {
+    // the second stage's rates live only from here to the corrector: in this thread's stack,
+    // a few KB that stay in L1, instead of arrays of N that a large system streams through
+    // memory (32 B per particle-step for disks, 48 B for rods; docs/performance.md, session 18)
+    alignas(64) double v2x[kRateScratch], v2y[kRateScratch], v2w[kRateScratch];
+    const std::size_t c1 = std::min(e, c + kRateScratch), m = c1 - c;
+    if (s.spin)
+      velocities_disks<false>(p, mob_, f_, rate2, c, c1, v2x, v2y, nullptr);
+    else
+      velocities_chunk(p, mob_, f_, rate2, pure_rate_, c, c1, v2x, v2y, v2w);
+    bad += correct_scaled(m, h, lx, p.x.data() + c, x0_.data() + c, vx1_.data() + c, v2x);
+    bad += correct_scaled(m, h, ly, p.y.data() + c, y0_.data() + c, vy1_.data() + c, v2y);
+    if (!s.spin)
+      bad += correct_scaled(m, h, 1.0, p.theta.data() + c, th0_.data() + c, w1_.data() + c, v2w);
+    else if (turn)
+      bad += turn_constant(m, h, s.w1, w2, p.theta.data() + c);
+    out += count_outside(m, s.b1.Lx, s.b1.Ly, p.x.data() + c, p.y.data() + c);
+  }
+}
+
 void Heun::second_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n, const Second& s,
                         std::int64_t moved) {
-  const double lx = s.lx, ly = s.ly, g1 = s.g1;
+  const double g1 = s.g1;
   box.Lx = s.b1.Lx;
   box.Ly = s.b1.Ly;
   box.gamma = s.b1.gamma;
@@ -326,37 +371,62 @@ void Heun::second_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n
   // The second evaluation, and in the same threads, as soon as each block's forces are final:
   // the velocities, the corrector, and the counts of non-finite results and of particles that
   // left the primary cell (exact integer counts, in any order).
-  const double rate2 = shear_ ? rate_at(n + 1) : 0.0, h = 0.5 * dt_;
+  const double rate2 = shear_ ? rate_at(n + 1) : 0.0;
   std::atomic<std::int64_t> nonfinite{0}, outside{0};
   const double w2 = disk_spin(rate2);
   compute_forces_then(p, box, nl, f_, tot_, [&](std::size_t b, std::size_t e) {
     std::size_t bad = 0, out = 0;
-    for (std::size_t c = b; c < e; c += kRateScratch) {
-      // the second stage's rates live only from here to the corrector: in this thread's stack,
-      // a few KB that stay in L1, instead of arrays of N that a large system streams through
-      // memory (32 B per particle-step for disks, 48 B for rods; docs/performance.md, session 18)
-      alignas(64) double v2x[kRateScratch], v2y[kRateScratch], v2w[kRateScratch];
-      const std::size_t c1 = std::min(e, c + kRateScratch), m = c1 - c;
-      if (s.spin)
-        velocities_disks<false>(p, mob_, f_, rate2, c, c1, v2x, v2y, nullptr);
-      else
-        velocities_chunk(p, mob_, f_, rate2, pure_rate_, c, c1, v2x, v2y, v2w);
-      bad += correct_scaled(m, h, lx, p.x.data() + c, x0_.data() + c, vx1_.data() + c, v2x);
-      bad += correct_scaled(m, h, ly, p.y.data() + c, y0_.data() + c, vy1_.data() + c, v2y);
-      bad += s.spin ? turn_constant(m, h, s.w1, w2, p.theta.data() + c)
-                    : correct_scaled(m, h, 1.0, p.theta.data() + c, th0_.data() + c, w1_.data() + c,
-                                     v2w);
-      out += count_outside(m, box.Lx, box.Ly, p.x.data() + c, p.y.data() + c);
-    }
+    correct(p, s, rate2, w2, b, e, true, bad, out);
     if (bad > 0) nonfinite.fetch_add(static_cast<std::int64_t>(bad), std::memory_order_relaxed);
     if (out > 0) outside.fetch_add(static_cast<std::int64_t>(out), std::memory_order_relaxed);
   });
   check_crossed(n);
   if (outside.load() > 0) wrap_outside(p, box, nl, g1); // the (rare) particles that left the cell
-  if (nonfinite > 0)
-    throw BlowUp(fmt::format("non-finite position or angle after step {}, strain {:.6f}", n,
-                             strain_at(n + 1)),
-                 n, strain_at(n + 1));
+  if (nonfinite > 0) throw_nonfinite(n);
+}
+
+void Heun::throw_nonfinite(std::int64_t n) const {
+  throw BlowUp(
+      fmt::format("non-finite position or angle after step {}, strain {:.6f}", n, strain_at(n + 1)),
+      n, strain_at(n + 1));
+}
+
+bool Heun::one_sweep(Particles& p, Box& box, NeighborList& nl, std::int64_t n, const Second& s,
+                     double rate, std::int64_t& moved) {
+  const double rate2 = shear_ ? rate_at(n + 1) : 0.0, w2 = disk_spin(rate2);
+  bool stop = false;
+  std::size_t bad = 0, out = 0;
+  // the passes of step() and second_stage(), element-wise, but for the disks' turn, which
+  // waits for the end (an angle turned cannot be taken back exactly)
+  const auto first = [&](std::size_t b, std::size_t e) {
+    const std::int64_t m = first_pass(p, nl, s, rate, b, e);
+    moved += m;
+    stop = stop || m > 0; // the list is rebuilt at the predicted state: second_stage
+  };
+  const auto second = [&](std::size_t b, std::size_t e) {
+    correct(p, s, rate2, w2, b, e, false, bad, out);
+  };
+  const auto undo = [&](std::size_t b, std::size_t e) {
+    repredict_scaled(e - b, dt_, s.lx, p.x.data() + b, x0_.data() + b, vx1_.data() + b);
+    repredict_scaled(e - b, dt_, s.ly, p.y.data() + b, y0_.data() + b, vy1_.data() + b);
+    if (!s.spin)
+      repredict_scaled(e - b, dt_, 1.0, p.theta.data() + b, th0_.data() + b, w1_.data() + b);
+  };
+  ForceTotals tot2;
+  if (!compute_forces_one_sweep(p, box, s.b1, nl, f_, tot_, tot2, {first, second, undo, &stop}))
+    return false;
+  // what second_stage does around its evaluation: the box after the step, the list's decision
+  // (valid: no rebuild), the blow-up checks and the wraps
+  box.Lx = s.b1.Lx;
+  box.Ly = s.b1.Ly;
+  box.gamma = s.b1.gamma;
+  nl.update_counted(p, box, s.g1, s.test, moved);
+  if (s.spin) bad += turn_constant(p.size(), 0.5 * dt_, s.w1, w2, p.theta.data());
+  tot_ = tot2;
+  check_crossed(n);
+  if (out > 0) wrap_outside(p, box, nl, s.g1);
+  if (bad > 0) throw_nonfinite(n);
+  return true;
 }
 
 } // namespace shearjam

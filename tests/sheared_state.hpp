@@ -25,4 +25,18 @@ inline shearjam::System sheared(long N, double alpha, double phi, double rate, l
   return s;
 }
 
+// N particles at (alpha, phi) under pure shear at 2e-3 from their random start (the box deforms
+// at every step: the scaled predictor, corrector and list test), to strain 1.
+inline shearjam::System pure_sheared(long N, double alpha, double phi) {
+  shearjam::Config c;
+  c.system.N = N;
+  c.system.alpha = alpha;
+  c.system.phi = phi;
+  c.shear.protocol = "pure";
+  c.shear.rate = 2e-3;
+  c.shear.strain = 1.0;
+  c.shear.discard = 0.0;
+  return shearjam::System(c);
+}
+
 } // namespace testing_support

@@ -67,6 +67,8 @@ struct BlockSplit {
   // block b's lowest and highest other block in a group (-1: none), and the blocks whose
   // forces are final after block k has run (last(q) = k): fin_block[fin_start[k] ..)
   std::vector<std::int32_t> min_partner, max_partner, fin_start, fin_block;
+  // the groups block b is in (as lo or hi), increasing: block_group[block_group_start[b] ..)
+  std::vector<std::int32_t> block_group_start, block_group;
   // scratch of the split (kept to avoid allocation at rebuilds)
   std::vector<std::int32_t> block_of, slot_of, local_of;
   std::vector<std::int64_t> sort_keys;

@@ -63,6 +63,11 @@ struct ForceField {
   std::vector<PackedDisk> block_disk_pack, slot_disk_pack;
   std::vector<double> block_fx, block_fy, block_tau;
   std::vector<ForceTotals> tally;     // per-task blow-up counts
+  // compute_forces_one_sweep: the second stage's tallies, each block's progress through it and
+  // its groups still to run
+  std::vector<ForceTotals> tally2;
+  std::vector<unsigned char> sweep_state;
+  std::vector<std::int32_t> sweep_pending;
   void resize(std::size_t n) {
     for (auto* v : {&fx, &fy, &tau, &ux, &uy}) v->assign(n, 0.0);
   }
@@ -112,5 +117,26 @@ void compute_forces(const Particles& p, const Box& box, const NeighborList& nl, 
 // calls `then`, by blocks it may have run on the blocks finished before.
 void compute_forces_then(const Particles& p, const Box& box, const NeighborList& nl,
                          ForceField& f, ForceTotals& tot, const ChunkPass& then);
+
+// The passes of compute_forces_one_sweep (views; the callables must outlive the call).
+struct OneSweepPasses {
+  ChunkPass first;  // after a block's first-stage forces are final (Heun: its predictor)
+  ChunkPass second; // after its second-stage forces are final (Heun: its corrector)
+  ChunkPass undo;   // takes a block that has had `second` back to where `first` left it
+  const bool* stop; // set by `first` when the second stage must not go on
+};
+
+// Both forces-only evaluations of a Heun step by blocks in one sweep, on one thread
+// (f.threads = 1; forces_one_sweep.cpp): the first at box1 and the positions `first` finds,
+// the second at box2 and the positions `first` leaves, each block's second-stage tasks as soon
+// as they can run (its predicted neighbours' positions ready), so that its data is read from
+// memory once per step. The same bits as compute_forces_then(box1, first) followed by
+// compute_forces_then(box2, second). Returns false when the second stage did not complete:
+// `stop` was set, or spines crossed in the first (tot1.crossed > 0); then every block has had
+// `first`, the blocks that had `second` have had `undo`, and the caller continues as after
+// the first evaluation. The list must be valid for both stages (the caller's test).
+bool compute_forces_one_sweep(const Particles& p, const Box& box1, const Box& box2,
+                              const NeighborList& nl, ForceField& f, ForceTotals& tot1,
+                              ForceTotals& tot2, const OneSweepPasses& pass);
 
 } // namespace shearjam

@@ -104,6 +104,19 @@ public:
     f_.threads = threads_;
   }
   int threads() const { return threads_; }
+  // Whether step() may run both evaluations in one sweep (one thread, by blocks:
+  // compute_forces_one_sweep; on by default). The same bits either way; off for comparisons.
+  void set_one_sweep(bool on) { one_sweep_ = on; }
+  // Steps begun in one sweep, and those of them stopped before the second evaluation was done
+  // (a list rebuild at the predicted state, or a blow-up), which went on as two evaluations.
+  std::uint64_t sweeps() const { return sweeps_; }
+  std::uint64_t sweeps_stopped() const { return sweeps_stopped_; }
+  // Blocks of the evaluations by blocks (ForceField::parallel_min, block_particles): tests use
+  // small ones to have many blocks in a small system. The bits depend on them.
+  void set_blocks(std::size_t parallel_min, std::size_t block_particles) {
+    f_.parallel_min = parallel_min;
+    f_.block_particles = block_particles;
+  }
   const Flow& flow() const { return flow_; }
   const ForceField& forces() const { return f_; }
   const ForceTotals& totals() const { return tot_; }
@@ -127,10 +140,24 @@ private:
   // The predictor of particles [b, e); returns how many are over the list's threshold.
   std::int64_t predict(Particles& p, const NeighborList& nl, const Second& s, std::size_t b,
                        std::size_t e);
+  // step()'s pass after the first evaluation: the velocities (for disks that all turn at one
+  // rate, without the angles) and the predictor of [b, e); returns predict's count.
+  std::int64_t first_pass(Particles& p, const NeighborList& nl, const Second& s, double rate,
+                          std::size_t b, std::size_t e);
   // The list update for the predicted state, then the second evaluation and the corrector.
   void second_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n, const Second& s,
                     std::int64_t moved);
+  // The second stage's velocities and corrector of particles [b, e) (for disks that all turn
+  // at one rate, their angles too if turn), counting non-finite results (bad) and particles
+  // outside the primary cell (out).
+  void correct(Particles& p, const Second& s, double rate2, double w2, std::size_t b, std::size_t e,
+               bool turn, std::size_t& bad, std::size_t& out) const;
+  // step() with both evaluations in one sweep; false if it could not (left as after the first
+  // evaluation: the caller goes on with second_stage).
+  bool one_sweep(Particles& p, Box& box, NeighborList& nl, std::int64_t n, const Second& s,
+                 double rate, std::int64_t& moved);
   void check_crossed(std::int64_t n) const;
+  [[noreturn]] void throw_nonfinite(std::int64_t n) const;
   // Wraps the particles outside the primary cell into it (the corrector counts them).
   void wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g);
 
@@ -144,6 +171,8 @@ private:
   double pure_rate_; // eps_dot of pure shear, else 0
   bool disks_;       // every particle is a disk (alpha = 0), like mob_ fixed at construction
   int threads_ = 1;
+  bool one_sweep_ = true;
+  std::uint64_t sweeps_ = 0, sweeps_stopped_ = 0;
   Mobility mob_;
   ForceField f_;
   ForceTotals tot_;

@@ -139,6 +139,17 @@ void check_split(const NeighborList& nl, std::size_t n, std::size_t block) {
       EXPECT_EQ(last[q], kk) << "block " << q;
     }
   for (std::size_t q = 0; q < s.blocks; ++q) EXPECT_EQ(finished[q], 1) << q;
+  // each block's groups (as lo or hi), increasing: what the one-sweep schedule walks
+  ASSERT_EQ(s.block_group_start.size(), s.blocks + 1);
+  for (std::size_t q = 0; q < s.blocks; ++q) {
+    std::vector<std::int32_t> expect;
+    for (std::size_t gg = 0; gg < s.groups(); ++gg)
+      if (s.g_lo[gg] == static_cast<std::int32_t>(q) || s.g_hi[gg] == static_cast<std::int32_t>(q))
+        expect.push_back(static_cast<std::int32_t>(gg));
+    const std::vector<std::int32_t> got(s.block_group.begin() + s.block_group_start[q],
+                                        s.block_group.begin() + s.block_group_start[q + 1]);
+    EXPECT_EQ(got, expect) << "block " << q;
+  }
   // with bands of 256 particles (~4 rows of rods), some particles reach two other blocks:
   // the case of several slots per particle is exercised
   if (block == 256) {

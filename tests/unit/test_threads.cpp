@@ -12,6 +12,7 @@
 #include <array>
 #include <cmath>
 
+#include "same_state.hpp"
 #include "sheared_state.hpp"
 #include "shearjam/init.hpp"
 #include "shearjam/parallel.hpp"
@@ -30,17 +31,7 @@ struct Outcome {
 // steady shear from strain 0.4995 (the offset resets within the run), or pure shear from the
 // random start (the box deforming at every step: the scaled predictor/corrector and list check)
 Outcome run_on(int threads, double alpha, double phi, bool pure = false) {
-  System s = pure ? System([&] {
-    Config c;
-    c.system.N = 9000;
-    c.system.alpha = alpha;
-    c.system.phi = phi;
-    c.shear.protocol = "pure";
-    c.shear.rate = 2e-3;
-    c.shear.strain = 1.0;
-    c.shear.discard = 0.0;
-    return c;
-  }())
+  System s = pure ? testing_support::pure_sheared(9000, alpha, phi)
                   : testing_support::sheared(9000, alpha, phi, 1e-3, 0, 0.4995);
   s.set_threads(threads);
   Outcome o;
@@ -60,9 +51,7 @@ Outcome run_on(int threads, double alpha, double phi, bool pure = false) {
   return o;
 }
 
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
+using testing_support::same_bits;
 
 } // namespace
 
@@ -106,17 +95,7 @@ TEST(HeunStep, PredictorInTheFirstPassIsBeginPlusFinish) {
   for (int variant : {0, 1, 2}) {
     System s = variant < 2 ? testing_support::sheared(9000, variant == 0 ? 0.0 : 4.0,
                                                       variant == 0 ? 0.84 : 0.90, 1e-3, 0, 0.4995)
-                           : System([] {
-                               Config c;
-                               c.system.N = 9000;
-                               c.system.alpha = 1.0;
-                               c.system.phi = 0.85;
-                               c.shear.protocol = "pure";
-                               c.shear.rate = 2e-3;
-                               c.shear.strain = 1.0;
-                               c.shear.discard = 0.0;
-                               return c;
-                             }());
+                           : testing_support::pure_sheared(9000, 1.0, 0.85);
     s.set_threads(2);
     Particles p1 = s.particles, p2 = s.particles;
     Box b1 = s.box, b2 = s.box;
@@ -134,12 +113,7 @@ TEST(HeunStep, PredictorInTheFirstPassIsBeginPlusFinish) {
     EXPECT_TRUE(uses_blocks(h1.forces(), p1.size()));
     EXPECT_GT(n1.builds(), builds0 + 1) << variant; // rebuilds decided inside the pass
     EXPECT_EQ(n1.builds(), n2.builds()) << variant;
-    EXPECT_TRUE(same_bits(p1.x, p2.x)) << variant;
-    EXPECT_TRUE(same_bits(p1.y, p2.y)) << variant;
-    EXPECT_TRUE(same_bits(p1.theta, p2.theta)) << variant;
-    EXPECT_EQ(b1.Lx, b2.Lx);
-    EXPECT_EQ(b1.Ly, b2.Ly);
-    EXPECT_EQ(b1.gamma, b2.gamma);
+    testing_support::expect_same_state(p1, b1, p2, b2, std::to_string(variant));
   }
 }
 

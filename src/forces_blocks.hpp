@@ -1,0 +1,51 @@
+#pragma once
+// The tasks of an evaluation by blocks (block_split.hpp), shared by the schedules that run them:
+// one evaluation on any number of threads (forces_blocks.cpp) and both evaluations of a Heun
+// step in one sweep on one thread (forces_one_sweep.cpp). Private to src/.
+//
+// A task writes only its own block's particles (forces, spine directions), its own slots and
+// its own tally, and every sum has a fixed order, so the schedule changes no bit as long as
+// each task runs after the tasks it reads: a group after its two blocks, a block's finish
+// after its block and all of its groups.
+#include <cstddef>
+#include <vector>
+
+#include "shearjam/box.hpp"
+#include "shearjam/forces.hpp"
+#include "shearjam/parallel.hpp"
+#include "shearjam/particles.hpp"
+
+namespace shearjam::detail {
+
+// fn(i0, i1) on each run of consecutive chunks of block t, particles [i0, i1): a block is two
+// runs (one per half of the index range, chunk_at), so a pass over them streams.
+template <class F> void for_block_runs(const BlockSplit& s, std::size_t t, std::size_t n, F&& fn) {
+  for (std::int32_t q = s.chunk_start[t]; q < s.chunk_start[t + 1];) {
+    std::int32_t r = q + 1;
+    while (r < s.chunk_start[t + 1] && s.chunk_list[r] == s.chunk_list[r - 1] + 1) ++r;
+    fn(static_cast<std::size_t>(s.chunk_list[q]) * kParticleChunk,
+       std::min(n, static_cast<std::size_t>(s.chunk_list[r - 1] + 1) * kParticleChunk));
+    q = r;
+  }
+}
+
+// The split brought up to date with the list (at rebuilds only), the slot and scratch arrays
+// sized (they only grow: no allocation in the step loop), f.tally set to B + G zero tallies.
+void prepare_blocks(const Particles& p, const NeighborList& nl, ForceField& f);
+
+// Block t's positions packed into thread scratch w and its own pairs summed into f.fx, f.fy,
+// f.tau; its slots' packed inputs filled and their sums zeroed. Blow-ups in tallies[t].
+void run_block(std::size_t t, std::size_t w, const Particles& p, ImageBox b, ForceField& f,
+               ForceTotals* tallies);
+
+// Group g's pairs into their slots (both its blocks must have run). Blow-ups in
+// tallies[blocks + g].
+void run_group(std::size_t g, ImageBox b, ForceField& f, ForceTotals* tallies);
+
+// Block q's forces made final (its slots added), then `then` over its runs of chunks.
+void finish_block(std::size_t q, std::size_t n, ForceField& f, const ChunkPass* then);
+
+// The blow-ups of every task into tot: counted, and the first one in task order.
+void collect_tallies(const std::vector<ForceTotals>& tallies, ForceTotals& tot);
+
+} // namespace shearjam::detail

@@ -1,0 +1,92 @@
+// Heun::step on one thread by blocks runs both evaluations in one sweep
+// (compute_forces_one_sweep): the same bits as the two evaluations one after the other
+// (set_one_sweep(false)), list rebuilds at the predicted state (the sweep stopped and taken
+// back) and wraps through the boundary included, and the same blow-up reports.
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "same_state.hpp"
+#include "sheared_state.hpp"
+#include "shearjam/init.hpp"
+
+using namespace shearjam;
+
+namespace {
+
+System system_of(int variant) {
+  const double alpha[] = {0.0, 4.0, 0.01};
+  if (variant < 3)
+    return testing_support::sheared(9000, alpha[variant], variant == 0 ? 0.84 : 0.90, 1e-3, 0,
+                                    0.4995);
+  return testing_support::pure_sheared(9000, 1.0, 0.85); // the box deforming at every step
+}
+
+} // namespace
+
+// Small blocks (512 particles: 18 blocks, groups between blocks far apart in the sweep, since
+// System numbers by tiles of kBlockParticles / 2), and the default ones (two blocks).
+TEST(OneSweep, SameBitsAsTwoEvaluations) {
+  for (int variant : {0, 1, 2, 3}) {
+    for (std::size_t block : {std::size_t{512}, kBlockParticles}) {
+      System s = system_of(variant);
+      ASSERT_EQ(s.heun.threads(), 1);
+      Particles p1 = s.particles, p2 = s.particles;
+      Box b1 = s.box, b2 = s.box;
+      NeighborList n1 = s.nlist, n2 = s.nlist;
+      Heun h1 = s.heun, h2 = s.heun;
+      h1.set_blocks(0, block);
+      h2.set_blocks(0, block);
+      h2.set_one_sweep(false);
+      const std::uint64_t builds0 = n1.builds();
+      int builds_differ = 0;
+      for (std::int64_t k = s.step; k < s.step + 300; ++k) {
+        h1.step(p1, b1, n1, k, nullptr);
+        h2.step(p2, b2, n2, k, nullptr);
+        builds_differ += n1.builds() != n2.builds();
+      }
+      const std::string what = std::to_string(variant) + ", block " + std::to_string(block);
+      EXPECT_EQ(builds_differ, 0) << what;
+      // most steps ran in one sweep, and some were stopped for a rebuild
+      EXPECT_GT(h1.sweeps(), 250u) << what;
+      EXPECT_GT(h1.sweeps_stopped(), 0u) << what;
+      EXPECT_EQ(h2.sweeps(), 0u) << what;
+      EXPECT_GT(n1.builds(), builds0 + 1) << what;
+      testing_support::expect_same_state(p1, b1, p2, b2, what);
+    }
+  }
+}
+
+// Two rods with crossed spines in one block, or in two: the one-sweep step throws the report of
+// the two evaluations (the first stage's pair), also when the crossing is found in a block
+// whose neighbours have begun their second stage.
+TEST(OneSweep, BlowUpReportedAsByTwoEvaluations) {
+  for (std::size_t at : {std::size_t{2}, std::size_t{700}}) {
+    std::string report[2];
+    for (int one : {0, 1}) {
+      Particles p = make_bidisperse(1024, 2.0, 1.0);
+      for (std::size_t i = 0; i < 1024; ++i) {
+        p.x[i] = 2.0 + 4.0 * static_cast<double>(i % 32);
+        p.y[i] = 2.0 + 4.0 * static_cast<double>(i / 32);
+        p.theta[i] = 0.1 * static_cast<double>(i % 7);
+      }
+      p.x[at + 1] = p.x[at], p.y[at + 1] = p.y[at], p.theta[at + 1] = p.theta[at] + 1.2;
+      Box box = Box::square(128.0);
+      NeighborList nl(0.3);
+      Heun h(0.05, 1e-3, p);
+      h.set_blocks(0, 256);
+      h.set_one_sweep(one == 1);
+      try {
+        h.step(p, box, nl, 0, nullptr);
+        ADD_FAILURE() << "no blow-up reported";
+      } catch (const BlowUp& e) {
+        report[one] = e.what();
+      }
+      EXPECT_EQ(h.sweeps_stopped(), one == 1 ? 1u : 0u);
+    }
+    EXPECT_EQ(report[1], report[0]);
+    EXPECT_NE(report[0].find(std::to_string(at) + " and " + std::to_string(at + 1)),
+              std::string::npos)
+        << report[0];
+  }
+}
