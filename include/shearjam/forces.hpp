@@ -65,9 +65,11 @@ struct ForceField {
   std::vector<ForceTotals> tally;     // per-task blow-up counts
   // compute_forces_one_sweep: the second stage's tallies, each block's progress through it and
   // its groups still to run
+  // (both stages), the order of the blocks in the sweep (chosen per split) and its scratch
   std::vector<ForceTotals> tally2;
   std::vector<unsigned char> sweep_state;
-  std::vector<std::int32_t> sweep_pending;
+  std::vector<std::int32_t> sweep_pending, sweep_order, sweep_alt, sweep_place;
+  std::uint64_t sweep_generation = 0;
   void resize(std::size_t n) {
     for (auto* v : {&fx, &fy, &tau, &ux, &uy}) v->assign(n, 0.0);
   }

@@ -4,11 +4,13 @@
 // back) and wraps through the boundary included, and the same blow-up reports.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <string>
 
 #include "same_state.hpp"
 #include "sheared_state.hpp"
 #include "shearjam/init.hpp"
+#include "shearjam/reorder.hpp"
 
 using namespace shearjam;
 
@@ -24,13 +26,18 @@ System system_of(int variant) {
 
 } // namespace
 
-// Small blocks (512 particles: 18 blocks, groups between blocks far apart in the sweep, since
-// System numbers by tiles of kBlockParticles / 2), and the default ones (two blocks).
+// Small blocks (512 particles: 18 blocks, each a strip half the box high, numbered as a large
+// system is, so that the sweep interleaves the two bands), and the default ones (two blocks).
 TEST(OneSweep, SameBitsAsTwoEvaluations) {
+  int interleaved = 0; // steps whose sweep took the blocks out of turn (choose_order)
   for (int variant : {0, 1, 2, 3}) {
     for (std::size_t block : {std::size_t{512}, kBlockParticles}) {
       System s = system_of(variant);
       ASSERT_EQ(s.heun.threads(), 1);
+      if (block == 512) { // strips: two bands of 9 tiles of 256 per species, a block per tile
+        order_by_blocks(s.particles, s.nlist.list_range(s.particles), 256);
+        s.nlist.invalidate();
+      }
       Particles p1 = s.particles, p2 = s.particles;
       Box b1 = s.box, b2 = s.box;
       NeighborList n1 = s.nlist, n2 = s.nlist;
@@ -44,6 +51,8 @@ TEST(OneSweep, SameBitsAsTwoEvaluations) {
         h1.step(p1, b1, n1, k, nullptr);
         h2.step(p2, b2, n2, k, nullptr);
         builds_differ += n1.builds() != n2.builds();
+        const std::vector<std::int32_t>& order = h1.forces().sweep_order;
+        interleaved += !std::is_sorted(order.begin(), order.end());
       }
       const std::string what = std::to_string(variant) + ", block " + std::to_string(block);
       EXPECT_EQ(builds_differ, 0) << what;
@@ -55,6 +64,7 @@ TEST(OneSweep, SameBitsAsTwoEvaluations) {
       testing_support::expect_same_state(p1, b1, p2, b2, what);
     }
   }
+  EXPECT_GT(interleaved, 0);
 }
 
 // Two rods with crossed spines in one block, or in two: the one-sweep step throws the report of
