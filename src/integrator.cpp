@@ -112,6 +112,7 @@ Heun::Heun(double dt, const Flow& flow, const Particles& p)
   const std::size_t n = p.size();
   f_.resize(n);
   f_.known_disks = disks_ ? 1 : 0; // the shapes are fixed, like mob_
+  if (disks_ && pure_rate_ == 0.0) turned_.assign(n, 0); // (Second::spin: one_sweep's marks)
   for (auto* v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_}) v->assign(n, 0.0);
 }
 
@@ -164,7 +165,8 @@ void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample
     ++sweeps_;
     if (one_sweep(p, box, nl, n, s, rate, moved)) return;
     ++sweeps_stopped_;
-    check_crossed(n); // the first evaluation's blow-up, as below
+    if (tot_.crossed > 0) clear_turned(); // (the state is lost; the marks must not outlive it)
+    check_crossed(n);                      // the first evaluation's blow-up, as below
     second_stage(p, box, nl, n, s, moved);
     return;
   }
@@ -282,6 +284,22 @@ SHEARJAM_MULTIVERSION void repredict_scaled(std::size_t n, double dt, double lam
   for (std::size_t i = 0; i < n; ++i) q[i] = lambda * (q0[i] + dt * v[i]);
 }
 
+// turn_constant, but for the angles already turned (done[i] != 0: the blocks a stopped one-sweep
+// step corrected, Heun::one_sweep), which keep their value. Counts every non-finite angle.
+SHEARJAM_MULTIVERSION std::size_t turn_constant_except(std::size_t n, double h, double w1,
+                                                       double w2, double* __restrict q,
+                                                       const unsigned char* __restrict done) {
+  constexpr double kMax = std::numeric_limits<double>::max();
+  const double turn = h * (w1 + w2);
+  std::size_t nonfinite = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = q[i] + turn;
+    q[i] = done[i] != 0 ? q[i] : t;
+    nonfinite += !(std::abs(q[i]) <= kMax);
+  }
+  return nonfinite;
+}
+
 // How many particles are outside the primary cell [0, Lx) x [0, Ly).
 SHEARJAM_MULTIVERSION std::size_t count_outside(std::size_t n, double Lx, double Ly,
                                                 const double* __restrict x,
@@ -339,7 +357,7 @@ void Heun::finish(Particles& p, Box& box, NeighborList& nl, std::int64_t n) {
 }
 
 void Heun::correct(Particles& p, const Second& s, double rate2, double w2, std::size_t b,
-                   std::size_t e, bool turn, std::size_t& bad, std::size_t& out) const {
+                   std::size_t e, std::size_t& bad, std::size_t& out) const {
   const double h = 0.5 * dt_, lx = s.lx, ly = s.ly;
   for (std::size_t c = b; c < e; c += kRateScratch) {
     // the second stage's rates live only from here to the corrector: in this thread's stack,
@@ -355,7 +373,9 @@ void Heun::correct(Particles& p, const Second& s, double rate2, double w2, std::
     bad += correct_scaled(m, h, ly, p.y.data() + c, y0_.data() + c, vy1_.data() + c, v2y);
     if (!s.spin)
       bad += correct_scaled(m, h, 1.0, p.theta.data() + c, th0_.data() + c, w1_.data() + c, v2w);
-    else if (turn)
+    else if (any_turned_)
+      bad += turn_constant_except(m, h, s.w1, w2, p.theta.data() + c, turned_.data() + c);
+    else
       bad += turn_constant(m, h, s.w1, w2, p.theta.data() + c);
     out += count_outside(m, s.b1.Lx, s.b1.Ly, p.x.data() + c, p.y.data() + c);
   }
@@ -376,13 +396,20 @@ void Heun::second_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n
   const double w2 = disk_spin(rate2);
   compute_forces_then(p, box, nl, f_, tot_, [&](std::size_t b, std::size_t e) {
     std::size_t bad = 0, out = 0;
-    correct(p, s, rate2, w2, b, e, true, bad, out);
+    correct(p, s, rate2, w2, b, e, bad, out);
     if (bad > 0) nonfinite.fetch_add(static_cast<std::int64_t>(bad), std::memory_order_relaxed);
     if (out > 0) outside.fetch_add(static_cast<std::int64_t>(out), std::memory_order_relaxed);
   });
+  clear_turned(); // (after a stopped one-sweep step: every angle is turned now)
   check_crossed(n);
   if (outside.load() > 0) wrap_outside(p, box, nl, g1); // the (rare) particles that left the cell
   if (nonfinite > 0) throw_nonfinite(n);
+}
+
+void Heun::clear_turned() {
+  if (!any_turned_) return;
+  std::fill(turned_.begin(), turned_.end(), 0);
+  any_turned_ = false;
 }
 
 void Heun::throw_nonfinite(std::int64_t n) const {
@@ -396,21 +423,27 @@ bool Heun::one_sweep(Particles& p, Box& box, NeighborList& nl, std::int64_t n, c
   const double rate2 = shear_ ? rate_at(n + 1) : 0.0, w2 = disk_spin(rate2);
   bool stop = false;
   std::size_t bad = 0, out = 0;
-  // the passes of step() and second_stage(), element-wise, but for the disks' turn, which
-  // waits for the end (an angle turned cannot be taken back exactly)
+  // the passes of step() and second_stage(), element-wise
   const auto first = [&](std::size_t b, std::size_t e) {
     const std::int64_t m = first_pass(p, nl, s, rate, b, e);
     moved += m;
     stop = stop || m > 0; // the list is rebuilt at the predicted state: second_stage
   };
   const auto second = [&](std::size_t b, std::size_t e) {
-    correct(p, s, rate2, w2, b, e, false, bad, out);
+    correct(p, s, rate2, w2, b, e, bad, out);
   };
+  // back to the predicted state; the disks' common turn cannot be taken back exactly, but it
+  // depends on the two rates alone, so those angles are marked and second_stage skips them
   const auto undo = [&](std::size_t b, std::size_t e) {
     repredict_scaled(e - b, dt_, s.lx, p.x.data() + b, x0_.data() + b, vx1_.data() + b);
     repredict_scaled(e - b, dt_, s.ly, p.y.data() + b, y0_.data() + b, vy1_.data() + b);
-    if (!s.spin)
+    if (!s.spin) {
       repredict_scaled(e - b, dt_, 1.0, p.theta.data() + b, th0_.data() + b, w1_.data() + b);
+    } else {
+      std::fill(turned_.begin() + static_cast<std::ptrdiff_t>(b),
+                turned_.begin() + static_cast<std::ptrdiff_t>(e), 1);
+      any_turned_ = true;
+    }
   };
   ForceTotals tot2;
   if (!compute_forces_one_sweep(p, box, s.b1, nl, f_, tot_, tot2, {first, second, undo, &stop}))
@@ -421,7 +454,6 @@ bool Heun::one_sweep(Particles& p, Box& box, NeighborList& nl, std::int64_t n, c
   box.Ly = s.b1.Ly;
   box.gamma = s.b1.gamma;
   nl.update_counted(p, box, s.g1, s.test, moved);
-  if (s.spin) bad += turn_constant(p.size(), 0.5 * dt_, s.w1, w2, p.theta.data());
   tot_ = tot2;
   check_crossed(n);
   if (out > 0) wrap_outside(p, box, nl, s.g1);

@@ -148,16 +148,17 @@ private:
   void second_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n, const Second& s,
                     std::int64_t moved);
   // The second stage's velocities and corrector of particles [b, e) (for disks that all turn
-  // at one rate, their angles too if turn), counting non-finite results (bad) and particles
-  // outside the primary cell (out).
+  // at one rate, the turn, but not of the angles turned_ marks), counting non-finite results
+  // (bad) and particles outside the primary cell (out).
   void correct(Particles& p, const Second& s, double rate2, double w2, std::size_t b, std::size_t e,
-               bool turn, std::size_t& bad, std::size_t& out) const;
+               std::size_t& bad, std::size_t& out) const;
   // step() with both evaluations in one sweep; false if it could not (left as after the first
   // evaluation: the caller goes on with second_stage).
   bool one_sweep(Particles& p, Box& box, NeighborList& nl, std::int64_t n, const Second& s,
                  double rate, std::int64_t& moved);
   void check_crossed(std::int64_t n) const;
   [[noreturn]] void throw_nonfinite(std::int64_t n) const;
+  void clear_turned(); // unmarks every angle turned_ marks
   // Wraps the particles outside the primary cell into it (the corrector counts them).
   void wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g);
 
@@ -173,6 +174,10 @@ private:
   int threads_ = 1;
   bool one_sweep_ = true;
   std::uint64_t sweeps_ = 0, sweeps_stopped_ = 0;
+  // the disks whose common turn a stopped one-sweep step has applied already (any_turned_:
+  // some are marked; 1 B per disk, sized at construction for disks outside pure shear)
+  std::vector<unsigned char> turned_;
+  bool any_turned_ = false;
   Mobility mob_;
   ForceField f_;
   ForceTotals tot_;
