@@ -166,7 +166,7 @@ void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample
     if (one_sweep(p, box, nl, n, s, rate, moved)) return;
     ++sweeps_stopped_;
     if (tot_.crossed > 0) clear_turned(); // (the state is lost; the marks must not outlive it)
-    check_crossed(n);                      // the first evaluation's blow-up, as below
+    check_crossed(n);                     // the first evaluation's blow-up, as below
     second_stage(p, box, nl, n, s, moved);
     return;
   }
@@ -262,15 +262,22 @@ SHEARJAM_MULTIVERSION std::size_t correct_scaled(std::size_t n, double h, double
 }
 
 // The corrector of angles that all turn at w1, then w2 (disks; never predicted, so q is still
-// q0): q = 1 q0 + h (1 w1 + w2) of correct_scaled, the same bits. Returns how many are not
-// finite.
+// q0): q = 1 q0 + h (1 w1 + w2) of correct_scaled, the same bits; with Except, not the angles
+// already turned (done[i] != 0: the blocks a stopped one-sweep step corrected,
+// Heun::one_sweep), which keep their value. Returns how many are not finite.
+template <bool Except>
 SHEARJAM_MULTIVERSION std::size_t turn_constant(std::size_t n, double h, double w1, double w2,
-                                                double* __restrict q) {
+                                                double* __restrict q,
+                                                const unsigned char* __restrict done) {
   constexpr double kMax = std::numeric_limits<double>::max();
   const double turn = h * (w1 + w2);
   std::size_t nonfinite = 0;
   for (std::size_t i = 0; i < n; ++i) {
-    q[i] = q[i] + turn;
+    const double t = q[i] + turn;
+    if constexpr (Except)
+      q[i] = done[i] != 0 ? q[i] : t;
+    else
+      q[i] = t;
     nonfinite += !(std::abs(q[i]) <= kMax);
   }
   return nonfinite;
@@ -282,22 +289,6 @@ SHEARJAM_MULTIVERSION void repredict_scaled(std::size_t n, double dt, double lam
                                             double* __restrict q, const double* __restrict q0,
                                             const double* __restrict v) {
   for (std::size_t i = 0; i < n; ++i) q[i] = lambda * (q0[i] + dt * v[i]);
-}
-
-// turn_constant, but for the angles already turned (done[i] != 0: the blocks a stopped one-sweep
-// step corrected, Heun::one_sweep), which keep their value. Counts every non-finite angle.
-SHEARJAM_MULTIVERSION std::size_t turn_constant_except(std::size_t n, double h, double w1,
-                                                       double w2, double* __restrict q,
-                                                       const unsigned char* __restrict done) {
-  constexpr double kMax = std::numeric_limits<double>::max();
-  const double turn = h * (w1 + w2);
-  std::size_t nonfinite = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double t = q[i] + turn;
-    q[i] = done[i] != 0 ? q[i] : t;
-    nonfinite += !(std::abs(q[i]) <= kMax);
-  }
-  return nonfinite;
 }
 
 // How many particles are outside the primary cell [0, Lx) x [0, Ly).
@@ -374,9 +365,9 @@ void Heun::correct(Particles& p, const Second& s, double rate2, double w2, std::
     if (!s.spin)
       bad += correct_scaled(m, h, 1.0, p.theta.data() + c, th0_.data() + c, w1_.data() + c, v2w);
     else if (any_turned_)
-      bad += turn_constant_except(m, h, s.w1, w2, p.theta.data() + c, turned_.data() + c);
+      bad += turn_constant<true>(m, h, s.w1, w2, p.theta.data() + c, turned_.data() + c);
     else
-      bad += turn_constant(m, h, s.w1, w2, p.theta.data() + c);
+      bad += turn_constant<false>(m, h, s.w1, w2, p.theta.data() + c, nullptr);
     out += count_outside(m, s.b1.Lx, s.b1.Ly, p.x.data() + c, p.y.data() + c);
   }
 }
