@@ -63,9 +63,9 @@ struct ForceField {
   std::vector<PackedDisk> block_disk_pack, slot_disk_pack;
   std::vector<double> block_fx, block_fy, block_tau;
   std::vector<ForceTotals> tally;     // per-task blow-up counts
-  // compute_forces_one_sweep: the second stage's tallies, each block's progress through it and
-  // its groups still to run
-  // (both stages), the order of the blocks in the sweep (chosen per split) and its scratch
+  // compute_forces_one_sweep: the second stage's tallies; per stage, each block's progress and
+  // its groups still to run; the order of the blocks in the sweep (chosen per split; any
+  // permutation gives the same bits) and its scratch
   std::vector<ForceTotals> tally2;
   std::vector<unsigned char> sweep_state;
   std::vector<std::int32_t> sweep_pending, sweep_order, sweep_alt, sweep_place;
