@@ -56,6 +56,7 @@ add_library(shearjam_core
   src/parallel.cpp
   src/trig.cpp
   src/integrator.cpp
+  src/heun_loops.cpp
   src/sampler.cpp
   src/fire.cpp
   src/line_contacts.cpp

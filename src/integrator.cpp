@@ -1,15 +1,13 @@
 #include "shearjam/integrator.hpp"
 
 #include <atomic>
-#include <cmath>
 #include <fmt/format.h>
-#include <limits>
 
-#include "shearjam/drag.hpp"
-#include "shearjam/multiversion.hpp"
+#include "heun_loops.hpp"
 #include "shearjam/parallel.hpp"
 
 namespace shearjam {
+using namespace detail; // the per-particle loops (heun_loops.hpp)
 
 Mobility::Mobility(const Particles& p) : inv_area(p.size()), e(p.size()) {
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -17,85 +15,6 @@ Mobility::Mobility(const Particles& p) : inv_area(p.size()), e(p.size()) {
     e[i] = p.dI[i] / p.I[i];
   }
 }
-
-namespace {
-
-// overdamped_velocities for particles [b, e), into vx[0 .. e - b) (and vy, w). Pure = false: simple
-// shear at `rate` (Eq. 18-19); Pure = true: pure shear at eps_dot = `rate` in box units (no affine
-// term; the host turns a rod at -e eps_dot sin 2theta, drag_general.hpp). Separate instances, so
-// that the simple-shear loop is the one it always was.
-template <bool Pure>
-SHEARJAM_MULTIVERSION void velocities_range(const Particles& p, const Mobility& m,
-                                            const ForceField& f, double rate, std::size_t b,
-                                            std::size_t e_, double* __restrict vx,
-                                            double* __restrict vy, double* __restrict w) {
-  // Raw, non-aliasing pointers: through the vectors' members every store to vx could change
-  // them, which keeps the loop from vectorising.
-  const double *__restrict y = p.y.data(), *__restrict I = p.I.data(),
-               *__restrict inv_area = m.inv_area.data(), *__restrict e = m.e.data(),
-               *__restrict fx = f.fx.data(), *__restrict fy = f.fy.data(),
-               *__restrict tau = f.tau.data(), *__restrict ux = f.ux.data(),
-               *__restrict uy = f.uy.data();
-  const double disks = f.disks ? 0.0 : 1.0;
-  for (std::size_t i = b; i < e_; ++i) {
-    const double inv_a = inv_area[i];
-    if constexpr (Pure) {
-      vx[i - b] = fx[i] * inv_a;
-      vy[i - b] = fy[i] * inv_a;
-      // sin 2theta = 2 ux uy from the pair loop's spine directions (unset for disks: e = 0)
-      const double s2 = disks * (2.0 * ux[i] * uy[i]);
-      w[i - b] = -rate * e[i] * s2 + tau[i] * inv_a / I[i];
-    } else {
-      vx[i - b] = rate * y[i] + fx[i] * inv_a;
-      vy[i - b] = fy[i] * inv_a;
-      // f(theta) of Eq. 15 with cos 2theta = ux^2 - uy^2 from the pair loop's spine directions
-      // (unset for disks, whose f is 1/2).
-      const double c2 = disks * (ux[i] * ux[i] - uy[i] * uy[i]);
-      w[i - b] = -rate * drag_f_e(c2, e[i]) + tau[i] * inv_a / I[i];
-    }
-  }
-}
-
-// The angular velocity of every disk under simple shear at `rate` (compression: rate 0): for a
-// disk the torque is +0 (never written), so tau inv_a / I = +0, and c2 = 0 (ux, uy unset, x 0),
-// so f = 0.5 (1 - e 0) = 0.5: w = -rate 0.5 + 0, what velocities_range<false> gives, the same
-// bits.
-double disk_spin(double rate) {
-  return -rate * drag_f_e(0.0, 0.0) + 0.0;
-}
-
-// Simple shear of disks (f.disks): what velocities_range<false> computes for them, without
-// the five arrays and the division that give exactly their constant angular velocity
-// (disk_spin), and without w when Spin is false (the caller turns the angles itself).
-template <bool Spin>
-SHEARJAM_MULTIVERSION void velocities_disks(const Particles& p, const Mobility& m,
-                                            const ForceField& f, double rate, std::size_t b,
-                                            std::size_t e_, double* __restrict vx,
-                                            double* __restrict vy, double* __restrict w) {
-  const double *__restrict y = p.y.data(), *__restrict inv_area = m.inv_area.data(),
-               *__restrict fx = f.fx.data(), *__restrict fy = f.fy.data();
-  const double w0 = disk_spin(rate);
-  for (std::size_t i = b; i < e_; ++i) {
-    const double inv_a = inv_area[i];
-    vx[i - b] = rate * y[i] + fx[i] * inv_a;
-    vy[i - b] = fy[i] * inv_a;
-    if constexpr (Spin) w[i - b] = w0;
-  }
-}
-
-// overdamped_velocities of particles [b, e), into vx[0 .. e - b) (and vy, w).
-void velocities_chunk(const Particles& p, const Mobility& m, const ForceField& f, double rate,
-                      double pure_rate, std::size_t b, std::size_t e, double* vx, double* vy,
-                      double* w) {
-  if (pure_rate != 0.0)
-    velocities_range<true>(p, m, f, pure_rate, b, e, vx, vy, w);
-  else if (f.disks)
-    velocities_disks<true>(p, m, f, rate, b, e, vx, vy, w);
-  else
-    velocities_range<false>(p, m, f, rate, b, e, vx, vy, w);
-}
-
-} // namespace
 
 void overdamped_velocities(const Particles& p, const Mobility& m, const ForceField& f, double rate,
                            double* vx, double* vy, double* w, int threads, double pure_rate) {
@@ -182,7 +101,7 @@ void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample
 std::int64_t Heun::first_pass(Particles& p, const NeighborList& nl, const Second& s, double rate,
                               std::size_t b, std::size_t e) {
   if (s.spin)
-    velocities_disks<false>(p, mob_, f_, rate, b, e, vx1_.data() + b, vy1_.data() + b, nullptr);
+    disk_velocities(p, mob_, f_, rate, b, e, vx1_.data() + b, vy1_.data() + b);
   else
     velocities_chunk(p, mob_, f_, rate, pure_rate_, b, e, vx1_.data() + b, vy1_.data() + b,
                      w1_.data() + b);
@@ -229,77 +148,6 @@ namespace {
 
 // Particles per piece of the second stage's pass, whose rates stay in a stack buffer (3 x 4 KB).
 constexpr std::size_t kRateScratch = 512;
-
-// The per-particle loops of a Heun step, one coordinate at a time: free functions with raw
-// non-aliasing pointers and counts instead of branches, so each one vectorises. (Written
-// inside Heun::step the same loops stayed scalar in its x86-64-v3 clone.)
-
-// Predictor q0 = q, q = lambda (q + dt v); corrector q = lambda q0 + h (lambda v1 + v2), h =
-// dt/2. lambda = L(n+1)/L(n) is the box's change over the step: Heun for the box coordinate
-// s = q / L, ds/dt = v / L, in which the host motion of isotropic compression drops out
-// exactly; lambda = 1 (shear, and every angle) is plain Heun, to the bit (1 x = x in IEEE).
-// The corrector returns how many results are not finite.
-SHEARJAM_MULTIVERSION void predict_scaled(std::size_t n, double dt, double lambda,
-                                          double* __restrict q, double* __restrict q0,
-                                          const double* __restrict v) {
-  for (std::size_t i = 0; i < n; ++i) {
-    q0[i] = q[i];
-    q[i] = lambda * (q[i] + dt * v[i]);
-  }
-}
-
-SHEARJAM_MULTIVERSION std::size_t correct_scaled(std::size_t n, double h, double lambda,
-                                                 double* __restrict q, const double* __restrict q0,
-                                                 const double* __restrict v1,
-                                                 const double* __restrict v2) {
-  constexpr double kMax = std::numeric_limits<double>::max();
-  std::size_t nonfinite = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    q[i] = lambda * q0[i] + h * (lambda * v1[i] + v2[i]);
-    nonfinite += !(std::abs(q[i]) <= kMax);
-  }
-  return nonfinite;
-}
-
-// The corrector of angles that all turn at w1, then w2 (disks; never predicted, so q is still
-// q0): q = 1 q0 + h (1 w1 + w2) of correct_scaled, the same bits; with Except, not the angles
-// already turned (done[i] != 0: the blocks a stopped one-sweep step corrected,
-// Heun::one_sweep), which keep their value. Returns how many are not finite.
-template <bool Except>
-SHEARJAM_MULTIVERSION std::size_t turn_constant(std::size_t n, double h, double w1, double w2,
-                                                double* __restrict q,
-                                                const unsigned char* __restrict done) {
-  constexpr double kMax = std::numeric_limits<double>::max();
-  const double turn = h * (w1 + w2);
-  std::size_t nonfinite = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double t = q[i] + turn;
-    if constexpr (Except)
-      q[i] = done[i] != 0 ? q[i] : t;
-    else
-      q[i] = t;
-    nonfinite += !(std::abs(q[i]) <= kMax);
-  }
-  return nonfinite;
-}
-
-// The predictor again from q0 (q = lambda (q0 + dt v)): the bits predict_scaled gave q, for a
-// state whose corrector must be taken back (Heun::one_sweep).
-SHEARJAM_MULTIVERSION void repredict_scaled(std::size_t n, double dt, double lambda,
-                                            double* __restrict q, const double* __restrict q0,
-                                            const double* __restrict v) {
-  for (std::size_t i = 0; i < n; ++i) q[i] = lambda * (q0[i] + dt * v[i]);
-}
-
-// How many particles are outside the primary cell [0, Lx) x [0, Ly).
-SHEARJAM_MULTIVERSION std::size_t count_outside(std::size_t n, double Lx, double Ly,
-                                                const double* __restrict x,
-                                                const double* __restrict y) {
-  std::size_t out = 0;
-  for (std::size_t i = 0; i < n; ++i)
-    out += (y[i] < 0.0) | (y[i] >= Ly) | (x[i] < 0.0) | (x[i] >= Lx);
-  return out;
-}
 
 } // namespace
 
@@ -357,17 +205,16 @@ void Heun::correct(Particles& p, const Second& s, double rate2, double w2, std::
     alignas(64) double v2x[kRateScratch], v2y[kRateScratch], v2w[kRateScratch];
     const std::size_t c1 = std::min(e, c + kRateScratch), m = c1 - c;
     if (s.spin)
-      velocities_disks<false>(p, mob_, f_, rate2, c, c1, v2x, v2y, nullptr);
+      disk_velocities(p, mob_, f_, rate2, c, c1, v2x, v2y);
     else
       velocities_chunk(p, mob_, f_, rate2, pure_rate_, c, c1, v2x, v2y, v2w);
     bad += correct_scaled(m, h, lx, p.x.data() + c, x0_.data() + c, vx1_.data() + c, v2x);
     bad += correct_scaled(m, h, ly, p.y.data() + c, y0_.data() + c, vy1_.data() + c, v2y);
     if (!s.spin)
       bad += correct_scaled(m, h, 1.0, p.theta.data() + c, th0_.data() + c, w1_.data() + c, v2w);
-    else if (any_turned_)
-      bad += turn_constant<true>(m, h, s.w1, w2, p.theta.data() + c, turned_.data() + c);
     else
-      bad += turn_constant<false>(m, h, s.w1, w2, p.theta.data() + c, nullptr);
+      bad += turn_angles(m, h, s.w1, w2, p.theta.data() + c,
+                         any_turned_ ? turned_.data() + c : nullptr);
     out += count_outside(m, s.b1.Lx, s.b1.Ly, p.x.data() + c, p.y.data() + c);
   }
 }

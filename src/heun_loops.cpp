@@ -1,0 +1,147 @@
+// The per-particle loops of a Heun step (heun_loops.hpp).
+#include "heun_loops.hpp"
+
+#include <cmath>
+#include <limits>
+
+#include "shearjam/multiversion.hpp"
+
+namespace shearjam::detail {
+namespace {
+
+// overdamped_velocities for particles [b, e), into vx[0 .. e - b) (and vy, w). Pure = false: simple
+// shear at `rate` (Eq. 18-19); Pure = true: pure shear at eps_dot = `rate` in box units (no affine
+// term; the host turns a rod at -e eps_dot sin 2theta, drag_general.hpp). Separate instances, so
+// that the simple-shear loop is the one it always was.
+template <bool Pure>
+SHEARJAM_MULTIVERSION void velocities_range(const Particles& p, const Mobility& m,
+                                            const ForceField& f, double rate, std::size_t b,
+                                            std::size_t e_, double* __restrict vx,
+                                            double* __restrict vy, double* __restrict w) {
+  // Raw, non-aliasing pointers: through the vectors' members every store to vx could change
+  // them, which keeps the loop from vectorising.
+  const double *__restrict y = p.y.data(), *__restrict I = p.I.data(),
+               *__restrict inv_area = m.inv_area.data(), *__restrict e = m.e.data(),
+               *__restrict fx = f.fx.data(), *__restrict fy = f.fy.data(),
+               *__restrict tau = f.tau.data(), *__restrict ux = f.ux.data(),
+               *__restrict uy = f.uy.data();
+  const double disks = f.disks ? 0.0 : 1.0;
+  for (std::size_t i = b; i < e_; ++i) {
+    const double inv_a = inv_area[i];
+    if constexpr (Pure) {
+      vx[i - b] = fx[i] * inv_a;
+      vy[i - b] = fy[i] * inv_a;
+      // sin 2theta = 2 ux uy from the pair loop's spine directions (unset for disks: e = 0)
+      const double s2 = disks * (2.0 * ux[i] * uy[i]);
+      w[i - b] = -rate * e[i] * s2 + tau[i] * inv_a / I[i];
+    } else {
+      vx[i - b] = rate * y[i] + fx[i] * inv_a;
+      vy[i - b] = fy[i] * inv_a;
+      // f(theta) of Eq. 15 with cos 2theta = ux^2 - uy^2 from the pair loop's spine directions
+      // (unset for disks, whose f is 1/2).
+      const double c2 = disks * (ux[i] * ux[i] - uy[i] * uy[i]);
+      w[i - b] = -rate * drag_f_e(c2, e[i]) + tau[i] * inv_a / I[i];
+    }
+  }
+}
+
+// Simple shear of disks (f.disks): what velocities_range<false> computes for them, without
+// the five arrays and the division that give exactly their constant angular velocity
+// (disk_spin), and without w when Spin is false (the caller turns the angles itself).
+template <bool Spin>
+SHEARJAM_MULTIVERSION void velocities_disks(const Particles& p, const Mobility& m,
+                                            const ForceField& f, double rate, std::size_t b,
+                                            std::size_t e_, double* __restrict vx,
+                                            double* __restrict vy, double* __restrict w) {
+  const double *__restrict y = p.y.data(), *__restrict inv_area = m.inv_area.data(),
+               *__restrict fx = f.fx.data(), *__restrict fy = f.fy.data();
+  const double w0 = disk_spin(rate);
+  for (std::size_t i = b; i < e_; ++i) {
+    const double inv_a = inv_area[i];
+    vx[i - b] = rate * y[i] + fx[i] * inv_a;
+    vy[i - b] = fy[i] * inv_a;
+    if constexpr (Spin) w[i - b] = w0;
+  }
+}
+
+// turn_angles' loop, with and without the angles already turned.
+template <bool Except>
+SHEARJAM_MULTIVERSION std::size_t turn_constant(std::size_t n, double h, double w1, double w2,
+                                                double* __restrict q,
+                                                const unsigned char* __restrict done) {
+  constexpr double kMax = std::numeric_limits<double>::max();
+  const double turn = h * (w1 + w2);
+  std::size_t nonfinite = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double t = q[i] + turn;
+    if constexpr (Except)
+      q[i] = done[i] != 0 ? q[i] : t;
+    else
+      q[i] = t;
+    nonfinite += !(std::abs(q[i]) <= kMax);
+  }
+  return nonfinite;
+}
+
+} // namespace
+
+void velocities_chunk(const Particles& p, const Mobility& m, const ForceField& f, double rate,
+                      double pure_rate, std::size_t b, std::size_t e, double* vx, double* vy,
+                      double* w) {
+  if (pure_rate != 0.0)
+    velocities_range<true>(p, m, f, pure_rate, b, e, vx, vy, w);
+  else if (f.disks)
+    velocities_disks<true>(p, m, f, rate, b, e, vx, vy, w);
+  else
+    velocities_range<false>(p, m, f, rate, b, e, vx, vy, w);
+}
+
+void disk_velocities(const Particles& p, const Mobility& m, const ForceField& f, double rate,
+                     std::size_t b, std::size_t e, double* vx, double* vy) {
+  velocities_disks<false>(p, m, f, rate, b, e, vx, vy, nullptr);
+}
+
+std::size_t turn_angles(std::size_t n, double h, double w1, double w2, double* q,
+                        const unsigned char* done) {
+  return done != nullptr ? turn_constant<true>(n, h, w1, w2, q, done)
+                         : turn_constant<false>(n, h, w1, w2, q, nullptr);
+}
+
+SHEARJAM_MULTIVERSION void predict_scaled(std::size_t n, double dt, double lambda,
+                                          double* __restrict q, double* __restrict q0,
+                                          const double* __restrict v) {
+  for (std::size_t i = 0; i < n; ++i) {
+    q0[i] = q[i];
+    q[i] = lambda * (q[i] + dt * v[i]);
+  }
+}
+
+SHEARJAM_MULTIVERSION std::size_t correct_scaled(std::size_t n, double h, double lambda,
+                                                 double* __restrict q, const double* __restrict q0,
+                                                 const double* __restrict v1,
+                                                 const double* __restrict v2) {
+  constexpr double kMax = std::numeric_limits<double>::max();
+  std::size_t nonfinite = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    q[i] = lambda * q0[i] + h * (lambda * v1[i] + v2[i]);
+    nonfinite += !(std::abs(q[i]) <= kMax);
+  }
+  return nonfinite;
+}
+
+SHEARJAM_MULTIVERSION void repredict_scaled(std::size_t n, double dt, double lambda,
+                                            double* __restrict q, const double* __restrict q0,
+                                            const double* __restrict v) {
+  for (std::size_t i = 0; i < n; ++i) q[i] = lambda * (q0[i] + dt * v[i]);
+}
+
+SHEARJAM_MULTIVERSION std::size_t count_outside(std::size_t n, double Lx, double Ly,
+                                                const double* __restrict x,
+                                                const double* __restrict y) {
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    out += (y[i] < 0.0) | (y[i] >= Ly) | (x[i] < 0.0) | (x[i] >= Lx);
+  return out;
+}
+
+} // namespace shearjam::detail
