@@ -182,6 +182,7 @@ Result measure(const Config& c, int threads, int repeats, double min_seconds) {
   const double rss0 = resident_bytes();
   System s(c);
   s.set_threads(threads);
+  s.heun.set_carry_count(true); // as shearjam run steps
   for (int k = 0; k < 200; ++k) s.advance(nullptr);
   const double rss1 = resident_bytes();
   std::vector<double> rates;

@@ -103,6 +103,7 @@ int main(int argc, char** argv) {
       return 2;
     }
     x.sys = std::make_unique<System>(config_from(spec.substr(0, c1), x.N, alpha, phi));
+    x.sys->heun.set_carry_count(true); // as shearjam run steps
     if (c2 != std::string::npos)
       x.pool = std::make_unique<Pool>(static_cast<std::size_t>(stream_n), alpha > 0.0,
                                       spec.size() > c2 + 8 ? std::atoi(spec.c_str() + c2 + 8) : 0);

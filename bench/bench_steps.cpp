@@ -12,6 +12,7 @@ namespace {
 void run_steps(benchmark::State& state, double alpha, double phi, double skin) {
   const long N = state.range(0);
   System s = bench::warmed_system(N, alpha, phi, 20000, skin);
+  s.heun.set_carry_count(true); // as shearjam run steps
   const auto builds0 = s.nlist.builds();
   for (auto _ : state) s.advance(nullptr);
   state.SetItemsProcessed(state.iterations());

@@ -55,7 +55,8 @@ double Heun::first_setup(Particles& p, Box& box, NeighborList& nl, std::int64_t 
   }
   const double g = box_strain_at(n);
   box.gamma = lees_edwards_offset(g);
-  nl.update(p, box, g, disks_); // (disks: the count reads no angle, three arrays fewer over N)
+  // (disks: the count reads no angle, three arrays fewer over N)
+  if (!take_count(p, box, nl, g, n)) nl.update(p, box, g, disks_);
   // Under compression and pure shear, in box units the host's affine motion drops out: the
   // velocities are the non-affine ones (pure shear still turns the rods).
   return shear_ ? rate_at(n) : 0.0;
@@ -151,18 +152,45 @@ constexpr std::size_t kRateScratch = 512;
 
 } // namespace
 
-void Heun::wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g) {
+void Heun::wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g,
+                        const NeighborList::MoveTest* next, std::int64_t& count) {
   const std::size_t np = p.size();
   const double Lx = box.Lx, Ly = box.Ly;
   for (std::size_t i = 0; i < np; ++i) {
     double x = p.x[i], y = p.y[i];
     if (y < 0.0 || y >= Ly || x < 0.0 || x >= Lx) {
+      // (the particle and its reference move by the same lattice vector, but in rounded
+      // arithmetic, so its term of the carried count is taken again)
+      if (next) count -= nl.count_moved(*next, p, i, i + 1);
       const Box::Shift sh = box.wrap(x, y);
       nl.on_wrap(i, sh.ny, sh.nx, box, g);
       p.x[i] = x;
       p.y[i] = y;
+      if (next) count += nl.count_moved(*next, p, i, i + 1);
     }
   }
+}
+
+bool Heun::take_count(const Particles& p, const Box& box, NeighborList& nl, double g,
+                      std::int64_t n) {
+  const Carried c = carried_;
+  carried_.valid = false;
+  if (!c.valid || c.step != n || c.generation != nl.generation()) return false;
+  NeighborList::MoveTest t = nl.move_test(p, box, g);
+  t.disks = disks_;
+  const NeighborList::MoveTest& u = c.test;
+  if (t.ok != u.ok || t.lx != u.lx || t.ly != u.ly || t.dg != u.dg || t.thresh != u.thresh ||
+      t.disks != u.disks)
+    return false;
+  ++counts_taken_;
+  nl.update_counted(p, box, g, t, c.count);
+  return true;
+}
+
+void Heun::carry(const NeighborList& nl, std::int64_t n, const NeighborList::MoveTest* next,
+                 std::int64_t count) {
+  if (next == nullptr) return;
+  carried_ = Carried{true, nl.generation(), n + 1, *next, count};
 }
 
 Heun::Second Heun::second_setup(const Particles& p, const Box& box, const NeighborList& nl,
@@ -195,8 +223,9 @@ void Heun::finish(Particles& p, Box& box, NeighborList& nl, std::int64_t n) {
   second_stage(p, box, nl, n, s, moved);
 }
 
-void Heun::correct(Particles& p, const Second& s, double rate2, double w2, std::size_t b,
-                   std::size_t e, std::size_t& bad, std::size_t& out) const {
+void Heun::correct(Particles& p, const NeighborList& nl, const Second& s, double rate2, double w2,
+                   const NeighborList::MoveTest* next, std::size_t b, std::size_t e,
+                   Tally& t) const {
   const double h = 0.5 * dt_, lx = s.lx, ly = s.ly;
   for (std::size_t c = b; c < e; c += kRateScratch) {
     // the second stage's rates live only from here to the corrector: in this thread's stack,
@@ -208,14 +237,16 @@ void Heun::correct(Particles& p, const Second& s, double rate2, double w2, std::
       disk_velocities(p, mob_, f_, rate2, c, c1, v2x, v2y);
     else
       velocities_chunk(p, mob_, f_, rate2, pure_rate_, c, c1, v2x, v2y, v2w);
-    bad += correct_scaled(m, h, lx, p.x.data() + c, x0_.data() + c, vx1_.data() + c, v2x);
-    bad += correct_scaled(m, h, ly, p.y.data() + c, y0_.data() + c, vy1_.data() + c, v2y);
+    t.bad += correct_scaled(m, h, lx, p.x.data() + c, x0_.data() + c, vx1_.data() + c, v2x);
+    t.bad += correct_scaled(m, h, ly, p.y.data() + c, y0_.data() + c, vy1_.data() + c, v2y);
     if (!s.spin)
-      bad += correct_scaled(m, h, 1.0, p.theta.data() + c, th0_.data() + c, w1_.data() + c, v2w);
+      t.bad += correct_scaled(m, h, 1.0, p.theta.data() + c, th0_.data() + c, w1_.data() + c, v2w);
     else
-      bad += turn_angles(m, h, s.w1, w2, p.theta.data() + c,
-                         any_turned_ ? turned_.data() + c : nullptr);
-    out += count_outside(m, s.b1.Lx, s.b1.Ly, p.x.data() + c, p.y.data() + c);
+      t.bad += turn_angles(m, h, s.w1, w2, p.theta.data() + c,
+                           any_turned_ ? turned_.data() + c : nullptr);
+    t.out += count_outside(m, s.b1.Lx, s.b1.Ly, p.x.data() + c, p.y.data() + c);
+    // the next step's list test, while the corrected particles are in cache
+    if (next) t.over += nl.count_moved(*next, p, c, c1);
   }
 }
 
@@ -226,22 +257,32 @@ void Heun::second_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n
   box.Ly = s.b1.Ly;
   box.gamma = s.b1.gamma;
   nl.update_counted(p, box, g1, s.test, moved);
+  // the next step's list test (what its first_setup computes for this box and strain), for
+  // the corrector to count against
+  NeighborList::MoveTest next = nl.move_test(p, box, g1);
+  next.disks = disks_;
+  const NeighborList::MoveTest* counted = carry_count_ && next.ok ? &next : nullptr;
   // The second evaluation, and in the same threads, as soon as each block's forces are final:
-  // the velocities, the corrector, and the counts of non-finite results and of particles that
-  // left the primary cell (exact integer counts, in any order).
+  // the velocities, the corrector, and the counts of non-finite results, of particles that
+  // left the primary cell and of those over the list's threshold (exact integer counts, in any
+  // order).
   const double rate2 = shear_ ? rate_at(n + 1) : 0.0;
-  std::atomic<std::int64_t> nonfinite{0}, outside{0};
+  std::atomic<std::int64_t> nonfinite{0}, outside{0}, over{0};
   const double w2 = disk_spin(rate2);
   compute_forces_then(p, box, nl, f_, tot_, [&](std::size_t b, std::size_t e) {
-    std::size_t bad = 0, out = 0;
-    correct(p, s, rate2, w2, b, e, bad, out);
-    if (bad > 0) nonfinite.fetch_add(static_cast<std::int64_t>(bad), std::memory_order_relaxed);
-    if (out > 0) outside.fetch_add(static_cast<std::int64_t>(out), std::memory_order_relaxed);
+    Tally t;
+    correct(p, nl, s, rate2, w2, counted, b, e, t);
+    if (t.bad > 0) nonfinite.fetch_add(static_cast<std::int64_t>(t.bad), std::memory_order_relaxed);
+    if (t.out > 0) outside.fetch_add(static_cast<std::int64_t>(t.out), std::memory_order_relaxed);
+    if (t.over > 0) over.fetch_add(t.over, std::memory_order_relaxed);
   });
   clear_turned(); // (after a stopped one-sweep step: every angle is turned now)
   check_crossed(n);
-  if (outside.load() > 0) wrap_outside(p, box, nl, g1); // the (rare) particles that left the cell
+  std::int64_t count = over.load();
+  if (outside.load() > 0) // the (rare) particles that left the cell
+    wrap_outside(p, box, nl, g1, counted, count);
   if (nonfinite > 0) throw_nonfinite(n);
+  carry(nl, n, counted, count);
 }
 
 void Heun::clear_turned() {
@@ -260,7 +301,9 @@ bool Heun::one_sweep(Particles& p, Box& box, NeighborList& nl, std::int64_t n, c
                      double rate, std::int64_t& moved) {
   const double rate2 = shear_ ? rate_at(n + 1) : 0.0, w2 = disk_spin(rate2);
   bool stop = false;
-  std::size_t bad = 0, out = 0;
+  Tally tally;
+  // the next step's test is this one: the sweep goes on only while the list stays valid
+  const NeighborList::MoveTest* counted = carry_count_ ? &s.test : nullptr;
   // the passes of step() and second_stage(), element-wise
   const auto first = [&](std::size_t b, std::size_t e) {
     const std::int64_t m = first_pass(p, nl, s, rate, b, e);
@@ -268,7 +311,7 @@ bool Heun::one_sweep(Particles& p, Box& box, NeighborList& nl, std::int64_t n, c
     stop = stop || m > 0; // the list is rebuilt at the predicted state: second_stage
   };
   const auto second = [&](std::size_t b, std::size_t e) {
-    correct(p, s, rate2, w2, b, e, bad, out);
+    correct(p, nl, s, rate2, w2, counted, b, e, tally);
   };
   // back to the predicted state; the disks' common turn cannot be taken back exactly, but it
   // depends on the two rates alone, so those angles are marked and second_stage skips them
@@ -294,8 +337,9 @@ bool Heun::one_sweep(Particles& p, Box& box, NeighborList& nl, std::int64_t n, c
   nl.update_counted(p, box, s.g1, s.test, moved);
   tot_ = tot2;
   check_crossed(n);
-  if (out > 0) wrap_outside(p, box, nl, s.g1);
-  if (bad > 0) throw_nonfinite(n);
+  if (tally.out > 0) wrap_outside(p, box, nl, s.g1, counted, tally.over);
+  if (tally.bad > 0) throw_nonfinite(n);
+  carry(nl, n, counted, tally.over);
   return true;
 }
 

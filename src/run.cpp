@@ -161,6 +161,9 @@ RunResult run(const Config& c, const RunOptions& opt) {
   System& s = *sys;
   const int threads = resolve_threads(opt.threads);
   s.set_threads(threads);
+  // The loop below changes no particle between steps (it reads them for frames and
+  // checkpoints), so each step's list test may take the count of the step before's corrector.
+  s.heun.set_carry_count(true);
   samples.reserve(static_cast<std::size_t>(total / every + 1));
 
   const auto t0 = std::chrono::steady_clock::now();

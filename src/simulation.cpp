@@ -129,6 +129,7 @@ void System::reorder() {
   if (static_cast<std::int64_t>(particles.size()) < reorder_min) return;
   renumber(particles, nlist.list_range(particles));
   nlist.invalidate(); // the next step rebuilds for the new numbering
+  heun.forget_count();
 }
 
 RunState System::state() const {

@@ -39,4 +39,15 @@ inline shearjam::System pure_sheared(long N, double alpha, double phi) {
   return shearjam::System(c);
 }
 
+// The systems of the tests that compare two ways of stepping: 0 disks (phi 0.84), 1 rods
+// alpha = 4 and 2 alpha = 0.01 (phi 0.90) at their random start sheared at `rate`, with the
+// Lees-Edwards offset near 1/2 (particles cross the sheared boundary at once), and 3 alpha = 1
+// under pure shear (the box deforming at every step). 9000 particles.
+inline shearjam::System step_variant(int variant, double rate) {
+  const double alpha[] = {0.0, 4.0, 0.01};
+  if (variant < 3)
+    return sheared(9000, alpha[variant], variant == 0 ? 0.84 : 0.90, rate, 0, 0.4995);
+  return pure_sheared(9000, 1.0, 0.85);
+}
+
 } // namespace testing_support

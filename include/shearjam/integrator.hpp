@@ -107,6 +107,22 @@ public:
   // Whether step() may run both evaluations in one sweep (one thread, by blocks:
   // compute_forces_one_sweep; on by default). The same bits either way; off for comparisons.
   void set_one_sweep(bool on) { one_sweep_ = on; }
+  // Whether the corrector also counts the particles over the list's threshold at the state
+  // after the step, so that the next step's list test takes that count instead of a pass of
+  // its own (the same decision to the bit: the count is exact, against the same references).
+  // The count is kept only for the next step, the same list (NeighborList::generation) and
+  // the same test. For a caller that changes no particle between steps without invalidating
+  // the list or calling forget_count(): System, whose reorder() invalidates it. Off by default.
+  void set_carry_count(bool on) {
+    carry_count_ = on;
+    carried_.valid = false;
+  }
+  void forget_count() { carried_.valid = false; }
+  // Steps whose list test took the carried count, and the count carried to step n (-1: none).
+  std::uint64_t counts_taken() const { return counts_taken_; }
+  std::int64_t carried_count(std::int64_t n) const {
+    return carried_.valid && carried_.step == n ? carried_.count : -1;
+  }
   // Steps begun in one sweep, and those of them stopped before the second evaluation was done
   // (a list rebuild at the predicted state, or a blow-up), which went on as two evaluations.
   std::uint64_t sweeps() const { return sweeps_; }
@@ -133,6 +149,20 @@ private:
     bool spin = false;
     double w1 = 0.0;
   };
+  // What correct() tallies: non-finite results, particles outside the primary cell, and (with
+  // a test to count against) particles over the list's threshold.
+  struct Tally {
+    std::size_t bad = 0, out = 0;
+    std::int64_t over = 0;
+  };
+  // The count carried from the corrector of step `step` - 1 (set_carry_count).
+  struct Carried {
+    bool valid = false;
+    std::uint64_t generation = 0;
+    std::int64_t step = 0;
+    NeighborList::MoveTest test{};
+    std::int64_t count = 0;
+  };
   // The first stage's setup (box sides, offset, list); returns the host shear rate.
   double first_setup(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample);
   Second second_setup(const Particles& p, const Box& box, const NeighborList& nl,
@@ -148,10 +178,16 @@ private:
   void second_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n, const Second& s,
                     std::int64_t moved);
   // The second stage's velocities and corrector of particles [b, e) (for disks that all turn
-  // at one rate, the turn, but not of the angles turned_ marks), counting non-finite results
-  // (bad) and particles outside the primary cell (out).
-  void correct(Particles& p, const Second& s, double rate2, double w2, std::size_t b, std::size_t e,
-               std::size_t& bad, std::size_t& out) const;
+  // at one rate, the turn, but not of the angles turned_ marks), tallied into t; with `next`,
+  // its count of the corrected particles over the list's threshold too.
+  void correct(Particles& p, const NeighborList& nl, const Second& s, double rate2, double w2,
+               const NeighborList::MoveTest* next, std::size_t b, std::size_t e, Tally& t) const;
+  // The list test of the next step's first_setup taken from the carried count, if it applies
+  // (then true); the count is used up either way.
+  bool take_count(const Particles& p, const Box& box, NeighborList& nl, double g, std::int64_t n);
+  // The step's corrected count (over particles counted against *next) for step n + 1.
+  void carry(const NeighborList& nl, std::int64_t n, const NeighborList::MoveTest* next,
+             std::int64_t count);
   // step() with both evaluations in one sweep; false if it could not (left as after the first
   // evaluation: the caller goes on with second_stage).
   bool one_sweep(Particles& p, Box& box, NeighborList& nl, std::int64_t n, const Second& s,
@@ -159,8 +195,10 @@ private:
   void check_crossed(std::int64_t n) const;
   [[noreturn]] void throw_nonfinite(std::int64_t n) const;
   void clear_turned(); // unmarks every angle turned_ marks
-  // Wraps the particles outside the primary cell into it (the corrector counts them).
-  void wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g);
+  // Wraps the particles outside the primary cell into it (the corrector counts them); with
+  // `next`, each wrapped particle's term of `count` is taken again after its wrap.
+  void wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g,
+                    const NeighborList::MoveTest* next, std::int64_t& count);
 
   double dt_;
   Flow flow_;
@@ -174,6 +212,9 @@ private:
   int threads_ = 1;
   bool one_sweep_ = true;
   std::uint64_t sweeps_ = 0, sweeps_stopped_ = 0;
+  bool carry_count_ = false;
+  Carried carried_;
+  std::uint64_t counts_taken_ = 0;
   // the disks whose common turn a stopped one-sweep step has applied already (any_turned_:
   // some are marked; 1 B per disk, sized at construction for disks outside pure shear)
   std::vector<unsigned char> turned_;

@@ -14,25 +14,13 @@
 
 using namespace shearjam;
 
-namespace {
-
-System system_of(int variant) {
-  const double alpha[] = {0.0, 4.0, 0.01};
-  if (variant < 3)
-    return testing_support::sheared(9000, alpha[variant], variant == 0 ? 0.84 : 0.90, 1e-3, 0,
-                                    0.4995);
-  return testing_support::pure_sheared(9000, 1.0, 0.85); // the box deforming at every step
-}
-
-} // namespace
-
 // Small blocks (512 particles: 18 blocks, each a strip half the box high, numbered as a large
 // system is, so that the sweep interleaves the two bands), and the default ones (two blocks).
 TEST(OneSweep, SameBitsAsTwoEvaluations) {
   int interleaved = 0; // steps whose sweep took the blocks out of turn (choose_order)
   for (int variant : {0, 1, 2, 3}) {
     for (std::size_t block : {std::size_t{512}, kBlockParticles}) {
-      System s = system_of(variant);
+      System s = testing_support::step_variant(variant, 1e-3);
       ASSERT_EQ(s.heun.threads(), 1);
       if (block == 512) { // strips: two bands of 9 tiles of 256 per species, a block per tile
         order_by_blocks(s.particles, s.nlist.list_range(s.particles), 256);
