@@ -42,9 +42,9 @@ int render_command(const RenderArgs& a) {
   Particles p = make_bidisperse(static_cast<std::size_t>(c.system.N), c.system.alpha, c.system.radius_ratio);
   if (f.x.size() != p.size())
     throw ConfigError(fmt::format("render: {} holds {} particles, config.toml says N = {}", file, f.x.size(), p.size()));
-  p.x = f.x;
-  p.y = f.y;
-  p.theta = f.theta;
+  p.x.assign(f.x.begin(), f.x.end());
+  p.y.assign(f.y.begin(), f.y.end());
+  p.theta.assign(f.theta.begin(), f.theta.end());
   const Box box(f.L, f.Ly, f.gamma);
   RenderOptions opt;
   if (a.color == "orientation") opt.color = RenderOptions::Color::Orientation;

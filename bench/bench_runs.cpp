@@ -133,11 +133,15 @@ std::string tiled(const std::string& base, int k, const fs::path& cache, const s
       }
   if (static_cast<std::int64_t>(n) >= kRowOrderMin) {
     Particles p = make_bidisperse(n, shape.alpha, 1.4);
-    p.x = t.x, p.y = t.y, p.theta = t.theta;
+    p.x.assign(t.x.begin(), t.x.end());
+    p.y.assign(t.y.begin(), t.y.end());
+    p.theta.assign(t.theta.begin(), t.theta.end());
     const double h = NeighborList(default_skin(shape.alpha)).list_range(p);
     if (order == "blocks") order_by_blocks(p, h, kBlockParticles / 2);
     if (order == "rows") order_by_rows(p, h);
-    t.x = p.x, t.y = p.y, t.theta = p.theta;
+    t.x.assign(p.x.begin(), p.x.end());
+    t.y.assign(p.y.begin(), p.y.end());
+    t.theta.assign(p.theta.begin(), p.theta.end());
   }
   write_gsd_snapshot(f.string(), t);
   return f.string();

@@ -38,7 +38,7 @@ public:
     const auto* p = reinterpret_cast<const char*>(&v);
     buf_.append(p, sizeof(T));
   }
-  template <class T> void put_vec(const std::vector<T>& v) {
+  template <class T, class A> void put_vec(const std::vector<T, A>& v) {
     put<std::uint64_t>(v.size());
     const auto* p = reinterpret_cast<const char*>(v.data());
     buf_.append(p, v.size() * sizeof(T));
@@ -63,10 +63,10 @@ public:
     p_ += sizeof(T);
     return v;
   }
-  template <class T> std::vector<T> get_vec() {
+  template <class T, class A = std::allocator<T>> std::vector<T, A> get_vec() {
     const auto n = get<std::uint64_t>();
     if (n > static_cast<std::uint64_t>(end_ - p_) / sizeof(T)) fail();
-    std::vector<T> v(n);
+    std::vector<T, A> v(n);
     if (n) std::memcpy(v.data(), p_, n * sizeof(T));
     p_ += n * sizeof(T);
     return v;
@@ -159,7 +159,7 @@ RunState decode(const char* data, std::size_t n, const std::string& path, std::u
   s.step = r.get<std::int64_t>();
   s.box_strain_origin = r.get<double>();
   Particles& p = s.particles;
-  for (auto* v : {&p.x, &p.y, &p.theta, &p.R, &p.a, &p.area, &p.I, &p.dI}) *v = r.get_vec<double>();
+  for (auto* v : {&p.x, &p.y, &p.theta, &p.R, &p.a, &p.area, &p.I, &p.dI}) *v = r.get_vec<double, LineAllocator<double>>();
   p.type = r.get_vec<std::uint8_t>();
   s.Lx = r.get<double>();
   s.gamma = r.get<double>();
@@ -168,9 +168,9 @@ RunState decode(const char* data, std::size_t n, const std::string& path, std::u
   nl.builds = r.get<std::uint64_t>();
   nl.gamma_ref = r.get<double>();
   nl.dmax = r.get<double>();
-  nl.xr = r.get_vec<double>();
-  nl.yr = r.get_vec<double>();
-  nl.thr = r.get_vec<double>();
+  nl.xr = r.get_vec<double, LineAllocator<double>>();
+  nl.yr = r.get_vec<double, LineAllocator<double>>();
+  nl.thr = r.get_vec<double, LineAllocator<double>>();
   nl.start = r.get_vec<std::int32_t>();
   nl.nbr = r.get_vec<std::int32_t>();
   const auto ns = r.get<std::uint64_t>();

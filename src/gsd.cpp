@@ -118,9 +118,9 @@ GsdFrame make_frame(const Particles& p, const Box& box, std::uint64_t step, doub
   f.L = box.Lx;
   f.Ly = box.Ly;
   f.gamma = box.gamma;
-  f.x = p.x;
-  f.y = p.y;
-  f.theta = p.theta;
+  f.x.assign(p.x.begin(), p.x.end());
+  f.y.assign(p.y.begin(), p.y.end());
+  f.theta.assign(p.theta.begin(), p.theta.end());
   f.type = p.type;
   if (!p.tag.empty()) // renumbered in memory (reorder.hpp): each particle back at its index
     for (std::size_t k = 0; k < p.size(); ++k) {

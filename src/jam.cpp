@@ -176,9 +176,9 @@ public:
       throw CheckpointError(
           fmt::format("checkpoint {}: a FIRE state outside a minimisation", js.string()));
     b.box.set_square(fr.L);
-    b.p.x = fr.x;
-    b.p.y = fr.y;
-    b.p.theta = fr.theta;
+    b.p.x.assign(fr.x.begin(), fr.x.end());
+    b.p.y.assign(fr.y.begin(), fr.y.end());
+    b.p.theta.assign(fr.theta.begin(), fr.theta.end());
     return wall;
   }
 

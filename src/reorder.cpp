@@ -51,7 +51,7 @@ void order_by_blocks(Particles& p, double row_height, std::size_t tile) {
   const std::size_t n = p.size();
   const bool tags = !p.tag.empty();
   std::vector<std::size_t> idx;
-  std::vector<double> x(n), y(n), th(n);
+  Doubles x(n), y(n), th(n);
   std::vector<std::int32_t> tag(tags ? n : 0);
   for (std::size_t b = 0; b < n;) {
     std::size_t e = b + 1;

@@ -38,8 +38,8 @@ struct alignas(32) PackedDisk {
 
 // Per-particle elastic force and torque (output of the pair loop), plus scratch.
 struct ForceField {
-  std::vector<double> fx, fy, tau; // elastic force (k_e/2R_s) and torque (k_e) on each particle
-  std::vector<double> ux, uy;      // spine directions cos(theta), sin(theta); unset for disks
+  Doubles fx, fy, tau; // elastic force (k_e/2R_s) and torque (k_e) on each particle
+  Doubles ux, uy;      // spine directions cos(theta), sin(theta); unset for disks
   bool disks = false;              // all particles are disks (alpha = 0)
   // Set by an owner whose particles never change shape (Heun): all_disks of them, so that an
   // evaluation does not count p.a again (-1: not known, counted at every evaluation; a pass
@@ -55,13 +55,13 @@ struct ForceField {
   std::vector<PackedParticle> pack; // rods' serial forces-only kernels (resized once, not per step)
   std::vector<PackedDisk> disk_pack; // disks' serial forces-only kernels (resized once)
   BlockSplit split;                  // the list by blocks (rebuilt with the list)
-  std::vector<double> cfx, cfy, ctau; // per boundary slot: sums of the pairs between blocks
+  Doubles cfx, cfy, ctau; // per boundary slot: sums of the pairs between blocks
   // The evaluations by blocks' scratch (forces_blocks.cpp): per thread, one block's packed
   // inputs and sums in its local numbering (block_particles each), which stay in the core's L2
   // instead of arrays of N streamed through memory; per slot, its particle's packed inputs.
   std::vector<PackedParticle> block_pack, slot_pack;
   std::vector<PackedDisk> block_disk_pack, slot_disk_pack;
-  std::vector<double> block_fx, block_fy, block_tau;
+  Doubles block_fx, block_fy, block_tau;
   std::vector<ForceTotals> tally;     // per-task blow-up counts
   // compute_forces_one_sweep: the second stage's tallies; per stage, each block's progress and
   // its groups still to run; the order of the blocks in the sweep (chosen per split; any

@@ -41,7 +41,7 @@ class BlowUp : public RunStopped {
 // 1/A_i (units (2R_s)^-2) and e_i = dI_i/I_i (dimensionless), each the same bits as the
 // division done at every step would give.
 struct Mobility {
-  std::vector<double> inv_area, e;
+  Doubles inv_area, e;
   explicit Mobility(const Particles& p);
 };
 
@@ -224,7 +224,7 @@ private:
   ForceTotals tot_;
   // the state at step n and the first stage's rates (the second stage's live in a stack
   // buffer of its pass: second_stage)
-  std::vector<double> x0_, y0_, th0_, vx1_, vy1_, w1_;
+  Doubles x0_, y0_, th0_, vx1_, vy1_, w1_;
 };
 
 } // namespace shearjam

@@ -97,7 +97,7 @@ public:
     bool built = false;
     std::uint64_t builds = 0;
     double gamma_ref = 0.0, dmax = 0.0;
-    std::vector<double> xr, yr, thr;
+    Doubles xr, yr, thr;
     std::vector<std::int32_t> start, nbr;
     double Lx_ref = 0.0, Ly_ref = 0.0; // box sides at the build
   };
@@ -136,7 +136,7 @@ private:
   double Lx_ref_ = 0.0, Ly_ref_ = 0.0; // box sides at build
   mutable double range_ = -1.0;        // list_range of the particles, cached by scaled_test
   double dmax_ = 0.0;                  // largest R_i + R_j
-  std::vector<double> xr_, yr_, thr_;  // reference state at build
+  Doubles xr_, yr_, thr_;  // reference state at build
   std::vector<std::int32_t> start_, nbr_;
   std::vector<std::int32_t> first_; // derived from start_ (not checkpointed)
   std::uint64_t generation_ = 0;    // derived (not checkpointed)

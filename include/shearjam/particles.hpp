@@ -4,17 +4,19 @@
 #include <cstdint>
 #include <vector>
 
+#include "shearjam/aligned.hpp"
+
 namespace shearjam {
 
 struct Particles {
-  // dynamical state
-  std::vector<double> x, y, theta;
+  // dynamical state (arrays of 64-byte aligned doubles: aligned.hpp)
+  Doubles x, y, theta;
   // per-particle constants
-  std::vector<double> R;        // end-cap radius
-  std::vector<double> a;        // spine half-length A = alpha R
-  std::vector<double> area;     // A_i (Eq. 3)
-  std::vector<double> I;        // inertia sum per unit area (Eq. 72)
-  std::vector<double> dI;       // inertia difference per unit area (Eq. 73)
+  Doubles R;                    // end-cap radius
+  Doubles a;                    // spine half-length A = alpha R
+  Doubles area;                 // A_i (Eq. 3)
+  Doubles I;                    // inertia sum per unit area (Eq. 72)
+  Doubles dI;                   // inertia difference per unit area (Eq. 73)
   std::vector<std::uint8_t> type; // 0 = small, 1 = big
   // Output index of each particle when large systems are renumbered in memory (reorder.hpp):
   // particle k is particle tag[k] of every file written. Empty: the identity.

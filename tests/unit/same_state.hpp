@@ -12,7 +12,8 @@
 
 namespace testing_support {
 
-inline bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+template <class A, class B>
+bool same_bits(const std::vector<double, A>& a, const std::vector<double, B>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 

@@ -6,6 +6,7 @@
 // run, its box deforming at every step.
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <cstring>
 
 #include <algorithm>
@@ -22,7 +23,7 @@ using namespace shearjam;
 namespace {
 
 struct Outcome {
-  std::vector<double> x, y, theta;
+  shearjam::Doubles x, y, theta;
   std::uint64_t builds = 0;
   std::vector<std::int32_t> tag;
   std::vector<Sample> samples;
@@ -148,6 +149,25 @@ TEST(HeunStep, DiskTorquesStayZeroWithoutTheirFills) {
     EXPECT_TRUE(std::all_of(fresh.tau.begin(), fresh.tau.end(),
                             [](double t) { return t == 0.0 && !std::signbit(t); }));
   }
+}
+
+// Every per-particle array of doubles starts at a cache line (aligned.hpp), also after a copy
+// and after a checkpoint's round trip, so no line holds two threads' chunks of particles.
+TEST(Threads, ParticleArraysStartAtACacheLine) {
+  const auto at_line = [](const Doubles& v) {
+    return reinterpret_cast<std::uintptr_t>(v.data()) % 64 == 0;
+  };
+  System s = testing_support::sheared(9000, 4.0, 0.90, 1e-3, 2);
+  const System restored(s.config, s.state());
+  for (const Particles* p : {static_cast<const Particles*>(&s.particles), &restored.particles}) {
+    const Particles copy = *p;
+    for (const Particles* q : {p, &copy})
+      for (const Doubles* v : {&q->x, &q->y, &q->theta, &q->R, &q->a, &q->area, &q->I, &q->dI})
+        EXPECT_TRUE(at_line(*v));
+  }
+  const ForceField& f = s.heun.forces();
+  for (const Doubles* v : {&f.fx, &f.fy, &f.tau, &f.ux, &f.uy, &f.cfx, &f.block_fx})
+    EXPECT_TRUE(at_line(*v));
 }
 
 TEST(Threads, ZeroMeansEveryCore) {
