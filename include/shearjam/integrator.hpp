@@ -111,8 +111,9 @@ public:
   // after the step, so that the next step's list test takes that count instead of a pass of
   // its own (the same decision to the bit: the count is exact, against the same references).
   // The count is kept only for the next step, the same list (NeighborList::generation) and
-  // the same test. For a caller that changes no particle between steps without invalidating
-  // the list or calling forget_count(): System, whose reorder() invalidates it. Off by default.
+  // the same test. Only for a caller that changes no particle or box between steps without
+  // invalidating the list or calling forget_count(): shearjam run's loop (run.cpp) and the
+  // benchmarks turn it on, and System::reorder forgets it. Off by default.
   void set_carry_count(bool on) {
     carry_count_ = on;
     carried_.valid = false;
