@@ -259,9 +259,13 @@ void Heun::second_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n
   nl.update_counted(p, box, g1, s.test, moved);
   // the next step's list test (what its first_setup computes for this box and strain), for
   // the corrector to count against
-  NeighborList::MoveTest next = nl.move_test(p, box, g1);
-  next.disks = disks_;
-  const NeighborList::MoveTest* counted = carry_count_ && next.ok ? &next : nullptr;
+  NeighborList::MoveTest next{};
+  const NeighborList::MoveTest* counted = nullptr;
+  if (carry_count_) {
+    next = nl.move_test(p, box, g1);
+    next.disks = disks_;
+    if (next.ok) counted = &next;
+  }
   // The second evaluation, and in the same threads, as soon as each block's forces are final:
   // the velocities, the corrector, and the counts of non-finite results, of particles that
   // left the primary cell and of those over the list's threshold (exact integer counts, in any
