@@ -178,10 +178,7 @@ bool Heun::take_count(const Particles& p, const Box& box, NeighborList& nl, doub
   if (!c.valid || c.step != n || c.generation != nl.generation()) return false;
   NeighborList::MoveTest t = nl.move_test(p, box, g);
   t.disks = disks_;
-  const NeighborList::MoveTest& u = c.test;
-  if (t.ok != u.ok || t.lx != u.lx || t.ly != u.ly || t.dg != u.dg || t.thresh != u.thresh ||
-      t.disks != u.disks)
-    return false;
+  if (!(t == c.test)) return false;
   ++counts_taken_;
   nl.update_counted(p, box, g, t, c.count);
   return true;

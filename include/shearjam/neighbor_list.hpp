@@ -64,6 +64,7 @@ public:
     bool ok;
     double lx, ly, dg, thresh;
     bool disks = false;
+    bool operator==(const MoveTest&) const = default; // the same test, field for field
   };
   MoveTest move_test(const Particles& p, const Box& box, double gamma_total) const;
   std::int64_t count_moved(const MoveTest& t, const Particles& p, std::size_t b,
