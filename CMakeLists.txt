@@ -45,6 +45,7 @@ configure_file(include/shearjam/version.hpp.in ${CMAKE_BINARY_DIR}/generated/she
 add_library(shearjam_core
   src/box.cpp
   src/particles.cpp
+  src/species.cpp
   src/reorder.cpp
   src/neighbor_list.cpp
   src/forces.cpp

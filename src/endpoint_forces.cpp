@@ -104,8 +104,9 @@ SHEARJAM_MULTIVERSION void endpoints_blocked(const Particles& p, const Box& box,
   EndpointBlock b;
   const std::int32_t *first = nl.first().data(), *nbr = nl.nbr().data();
   double *fx = f.fx.data(), *fy = f.fy.data(), *tau = f.tau.data();
-  detail::pack_rods(0, p.size(), p.x.data(), p.y.data(), f.ux.data(), f.uy.data(), p.a.data(),
-                    p.R.data(), f.pack.data());
+  detail::pack_rods(0, p.size(), p.x.data(), p.y.data(), f.ux.data(), f.uy.data(),
+                    detail::spine_column(p, f.species), detail::radius_column(p, f.species),
+                    f.pack.data());
   const ImageBox im = box.image();
   double vir[4] = {0, 0, 0, 0}, energy = 0.0;
   std::int64_t contacts = 0;

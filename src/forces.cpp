@@ -34,7 +34,7 @@ SHEARJAM_MULTIVERSION void disk_forces_blocked(const Particles& p, const Box& bo
                                                const NeighborList& nl, ForceField& f,
                                                ForceTotals& tot) {
   PackedDisk* __restrict pk = f.disk_pack.data();
-  detail::pack_disks(0, p.size(), p.x.data(), p.y.data(), p.R.data(), pk);
+  detail::pack_disks(0, p.size(), p.x.data(), p.y.data(), detail::radius_column(p, f.species), pk);
   detail::disk_scatter_range(nl.pairs(), nl.first().data(), nl.nbr().data(), pk, box.image(),
                              f.fx.data(), f.fy.data(), tot);
 }
@@ -96,8 +96,8 @@ SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles& p, const Box& box
                                               const NeighborList& nl, ForceField& f,
                                               ForceTotals& tot) {
   PackedParticle* __restrict pk = f.pack.data();
-  detail::pack_rods(0, p.size(), p.x.data(), p.y.data(), f.ux.data(), f.uy.data(), p.a.data(),
-                    p.R.data(), pk);
+  detail::pack_rods(0, p.size(), p.x.data(), p.y.data(), f.ux.data(), f.uy.data(),
+                    detail::spine_column(p, f.species), detail::radius_column(p, f.species), pk);
   detail::rod_scatter_range(nl.pairs(), nl.first().data(), nl.nbr().data(), pk, box.image(),
                             f.fx.data(), f.fy.data(), f.tau.data(), tot);
 }

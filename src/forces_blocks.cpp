@@ -36,13 +36,13 @@ bool torques_stay_zero(const ForceField& f) {
 SHEARJAM_MULTIVERSION void prepare_rods(std::size_t i0, std::size_t m, const Particles& p,
                                         ForceField& f, PackedParticle* pk) {
   sin_cos_array(p.theta.data() + i0, f.uy.data() + i0, f.ux.data() + i0, m);
-  detail::pack_rods(i0, i0 + m, p.x.data(), p.y.data(), f.ux.data(), f.uy.data(), p.a.data(),
-                    p.R.data(), pk);
+  detail::pack_rods(i0, i0 + m, p.x.data(), p.y.data(), f.ux.data(), f.uy.data(),
+                    spine_column(p, f.species), radius_column(p, f.species), pk);
 }
 
 SHEARJAM_MULTIVERSION void prepare_disks(std::size_t i0, std::size_t m, const Particles& p,
-                                         PackedDisk* pk) {
-  detail::pack_disks(i0, i0 + m, p.x.data(), p.y.data(), p.R.data(), pk);
+                                         const ForceField& f, PackedDisk* pk) {
+  detail::pack_disks(i0, i0 + m, p.x.data(), p.y.data(), radius_column(p, f.species), pk);
 }
 
 // The sums of pairs [k0, k1) of (I, J), which index both pk and the sums.
@@ -162,7 +162,7 @@ void run_block(std::size_t t, std::size_t w, const Particles& p, ImageBox b, For
   double *lx = f.block_fx.data() + o, *ly = f.block_fy.data() + o, *lt = f.block_tau.data() + o;
   std::size_t m = 0; // the block's particles
   for_block_runs(s, t, n, [&](std::size_t i0, std::size_t i1) {
-    f.disks ? prepare_disks(i0, i1 - i0, p, dk + m) : prepare_rods(i0, i1 - i0, p, f, rk + m);
+    f.disks ? prepare_disks(i0, i1 - i0, p, f, dk + m) : prepare_rods(i0, i1 - i0, p, f, rk + m);
     m += i1 - i0;
   });
   std::fill(lx, lx + m, 0.0);

@@ -9,11 +9,27 @@
 namespace shearjam::detail {
 namespace {
 
+// A per-particle constant: the particle's entry of an array, or (Typed) its type's entry of a
+// two-entry table (Species: the same value, one byte read instead of eight). The table's
+// values are copied in, so that the loops keep them in registers and vectorise.
+template <bool Typed> struct Constant {
+  const std::uint8_t* __restrict type;
+  double small, big;
+  Constant(const std::uint8_t* t, const double (&table)[2]) : type(t), small(table[0]), big(table[1]) {}
+  __attribute__((always_inline)) double operator()(const double* __restrict array,
+                                                   std::size_t i) const {
+    if constexpr (Typed)
+      return type[i] != 0 ? big : small;
+    else
+      return array[i];
+  }
+};
+
 // overdamped_velocities for particles [b, e), into vx[0 .. e - b) (and vy, w). Pure = false: simple
 // shear at `rate` (Eq. 18-19); Pure = true: pure shear at eps_dot = `rate` in box units (no affine
 // term; the host turns a rod at -e eps_dot sin 2theta, drag_general.hpp). Separate instances, so
-// that the simple-shear loop is the one it always was.
-template <bool Pure>
+// that the simple-shear loop is the one it always was. Typed: 1/A, I and e by type (m.species).
+template <bool Pure, bool Typed>
 SHEARJAM_MULTIVERSION void velocities_range(const Particles& p, const Mobility& m,
                                             const ForceField& f, double rate, std::size_t b,
                                             std::size_t e_, double* __restrict vx,
@@ -25,22 +41,24 @@ SHEARJAM_MULTIVERSION void velocities_range(const Particles& p, const Mobility& 
                *__restrict fx = f.fx.data(), *__restrict fy = f.fy.data(),
                *__restrict tau = f.tau.data(), *__restrict ux = f.ux.data(),
                *__restrict uy = f.uy.data();
+  const Constant<Typed> c_ia(p.type.data(), m.species.inv_area), c_I(p.type.data(), m.species.I),
+      c_e(p.type.data(), m.species.e);
   const double disks = f.disks ? 0.0 : 1.0;
   for (std::size_t i = b; i < e_; ++i) {
-    const double inv_a = inv_area[i];
+    const double inv_a = c_ia(inv_area, i), Ii = c_I(I, i), ei = c_e(e, i);
     if constexpr (Pure) {
       vx[i - b] = fx[i] * inv_a;
       vy[i - b] = fy[i] * inv_a;
       // sin 2theta = 2 ux uy from the pair loop's spine directions (unset for disks: e = 0)
       const double s2 = disks * (2.0 * ux[i] * uy[i]);
-      w[i - b] = -rate * e[i] * s2 + tau[i] * inv_a / I[i];
+      w[i - b] = -rate * ei * s2 + tau[i] * inv_a / Ii;
     } else {
       vx[i - b] = rate * y[i] + fx[i] * inv_a;
       vy[i - b] = fy[i] * inv_a;
       // f(theta) of Eq. 15 with cos 2theta = ux^2 - uy^2 from the pair loop's spine directions
       // (unset for disks, whose f is 1/2).
       const double c2 = disks * (ux[i] * ux[i] - uy[i] * uy[i]);
-      w[i - b] = -rate * drag_f_e(c2, e[i]) + tau[i] * inv_a / I[i];
+      w[i - b] = -rate * drag_f_e(c2, ei) + tau[i] * inv_a / Ii;
     }
   }
 }
@@ -48,16 +66,17 @@ SHEARJAM_MULTIVERSION void velocities_range(const Particles& p, const Mobility& 
 // Simple shear of disks (f.disks): what velocities_range<false> computes for them, without
 // the five arrays and the division that give exactly their constant angular velocity
 // (disk_spin), and without w when Spin is false (the caller turns the angles itself).
-template <bool Spin>
+template <bool Spin, bool Typed>
 SHEARJAM_MULTIVERSION void velocities_disks(const Particles& p, const Mobility& m,
                                             const ForceField& f, double rate, std::size_t b,
                                             std::size_t e_, double* __restrict vx,
                                             double* __restrict vy, double* __restrict w) {
   const double *__restrict y = p.y.data(), *__restrict inv_area = m.inv_area.data(),
                *__restrict fx = f.fx.data(), *__restrict fy = f.fy.data();
+  const Constant<Typed> c_ia(p.type.data(), m.species.inv_area);
   const double w0 = disk_spin(rate);
   for (std::size_t i = b; i < e_; ++i) {
-    const double inv_a = inv_area[i];
+    const double inv_a = c_ia(inv_area, i);
     vx[i - b] = rate * y[i] + fx[i] * inv_a;
     vy[i - b] = fy[i] * inv_a;
     if constexpr (Spin) w[i - b] = w0;
@@ -88,17 +107,22 @@ SHEARJAM_MULTIVERSION std::size_t turn_constant(std::size_t n, double h, double 
 void velocities_chunk(const Particles& p, const Mobility& m, const ForceField& f, double rate,
                       double pure_rate, std::size_t b, std::size_t e, double* vx, double* vy,
                       double* w) {
+  const bool typed = m.species.on;
   if (pure_rate != 0.0)
-    velocities_range<true>(p, m, f, pure_rate, b, e, vx, vy, w);
+    typed ? velocities_range<true, true>(p, m, f, pure_rate, b, e, vx, vy, w)
+          : velocities_range<true, false>(p, m, f, pure_rate, b, e, vx, vy, w);
   else if (f.disks)
-    velocities_disks<true>(p, m, f, rate, b, e, vx, vy, w);
+    typed ? velocities_disks<true, true>(p, m, f, rate, b, e, vx, vy, w)
+          : velocities_disks<true, false>(p, m, f, rate, b, e, vx, vy, w);
   else
-    velocities_range<false>(p, m, f, rate, b, e, vx, vy, w);
+    typed ? velocities_range<false, true>(p, m, f, rate, b, e, vx, vy, w)
+          : velocities_range<false, false>(p, m, f, rate, b, e, vx, vy, w);
 }
 
 void disk_velocities(const Particles& p, const Mobility& m, const ForceField& f, double rate,
                      std::size_t b, std::size_t e, double* vx, double* vy) {
-  velocities_disks<false>(p, m, f, rate, b, e, vx, vy, nullptr);
+  m.species.on ? velocities_disks<false, true>(p, m, f, rate, b, e, vx, vy, nullptr)
+               : velocities_disks<false, false>(p, m, f, rate, b, e, vx, vy, nullptr);
 }
 
 std::size_t turn_angles(std::size_t n, double h, double w1, double w2, double* q,

@@ -9,7 +9,7 @@
 namespace shearjam {
 using namespace detail; // the per-particle loops (heun_loops.hpp)
 
-Mobility::Mobility(const Particles& p) : inv_area(p.size()), e(p.size()) {
+Mobility::Mobility(const Particles& p) : inv_area(p.size()), e(p.size()), species(species_of(p)) {
   for (std::size_t i = 0; i < p.size(); ++i) {
     inv_area[i] = 1.0 / p.area[i];
     e[i] = p.dI[i] / p.I[i];
@@ -31,8 +31,22 @@ Heun::Heun(double dt, const Flow& flow, const Particles& p)
   const std::size_t n = p.size();
   f_.resize(n);
   f_.known_disks = disks_ ? 1 : 0; // the shapes are fixed, like mob_
+  species_ = mob_.species;
+  f_.species = mob_.species;
   if (disks_ && pure_rate_ == 0.0) turned_.assign(n, 0); // (Second::spin: one_sweep's marks)
   for (auto* v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_}) v->assign(n, 0.0);
+}
+
+void Heun::set_species_tables(bool on) {
+  mob_.species = on ? species_ : Species{};
+  f_.species = mob_.species;
+}
+
+void Heun::own_test(NeighborList::MoveTest& t) const {
+  t.disks = disks_;
+  t.species = mob_.species.on;
+  t.a_of[0] = mob_.species.a[0];
+  t.a_of[1] = mob_.species.a[1];
 }
 
 void Heun::check_crossed(std::int64_t n) const {
@@ -177,7 +191,7 @@ bool Heun::take_count(const Particles& p, const Box& box, NeighborList& nl, doub
   carried_.valid = false;
   if (!c.valid || c.step != n || c.generation != nl.generation()) return false;
   NeighborList::MoveTest t = nl.move_test(p, box, g);
-  t.disks = disks_;
+  own_test(t);
   if (!(t == c.test)) return false;
   ++counts_taken_;
   nl.update_counted(p, box, g, t, c.count);
@@ -201,7 +215,7 @@ Heun::Second Heun::second_setup(const Particles& p, const Box& box, const Neighb
   // the list's validity test at the predicted state (what nl.update(p, b1, g1) would count in a
   // region of its own)
   s.test = nl.move_test(p, s.b1, s.g1);
-  s.test.disks = disks_;
+  own_test(s.test);
   return s;
 }
 
@@ -260,7 +274,7 @@ void Heun::second_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n
   const NeighborList::MoveTest* counted = nullptr;
   if (carry_count_) {
     next = nl.move_test(p, box, g1);
-    next.disks = disks_;
+    own_test(next);
     if (next.ok) counted = &next;
   }
   // The second evaluation, and in the same threads, as soon as each block's forces are final:

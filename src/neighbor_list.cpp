@@ -48,6 +48,29 @@ SHEARJAM_MULTIVERSION std::int64_t count_over(std::size_t b, std::size_t e, doub
   return over;
 }
 
+// count_over<true> with each particle's a[i] read as a_of[type[i]] (the same value): one byte
+// per particle instead of eight.
+SHEARJAM_MULTIVERSION std::int64_t count_over_types(std::size_t b, std::size_t e, double lx,
+                                                    double ly, double dg, double thresh,
+                                                    const Particles& p, const double* a_of,
+                                                    const double* __restrict xr,
+                                                    const double* __restrict yr,
+                                                    const double* __restrict thr) {
+  const double adg = std::abs(dg), a0 = a_of[0], a1 = a_of[1];
+  const double *__restrict x = p.x.data(), *__restrict y = p.y.data(),
+               *__restrict th = p.theta.data();
+  const std::uint8_t* __restrict type = p.type.data();
+  std::int64_t over = 0;
+  for (std::size_t i = b; i < e; ++i) {
+    const double dx = x[i] - lx * xr[i] - dg * yr[i];
+    const double dy = y[i] - ly * yr[i];
+    const double a = type[i] != 0 ? a1 : a0;
+    const double eps = std::sqrt(dx * dx + dy * dy) + a * (std::abs(th[i] - thr[i]) + adg);
+    over += !(eps < thresh);
+  }
+  return over;
+}
+
 } // namespace
 
 NeighborList::MoveTest NeighborList::sheared_test(double gamma_total) const {
@@ -76,6 +99,9 @@ NeighborList::MoveTest NeighborList::move_test(const Particles& p, const Box& bo
 
 std::int64_t NeighborList::count_moved(const MoveTest& t, const Particles& p, std::size_t b,
                                        std::size_t e) const {
+  if (!t.disks && t.species)
+    return count_over_types(b, e, t.lx, t.ly, t.dg, t.thresh, p, t.a_of, xr_.data(), yr_.data(),
+                            thr_.data());
   if (t.disks)
     return count_over<false>(b, e, t.lx, t.ly, t.dg, t.thresh, p, xr_.data(), yr_.data(), nullptr);
   return count_over<true>(b, e, t.lx, t.ly, t.dg, t.thresh, p, xr_.data(), yr_.data(), thr_.data());

@@ -63,20 +63,64 @@ __attribute__((always_inline)) inline V4 load4(const void* p) {
   return v;
 }
 
+// A per-particle constant for the packing: particle i's entry of `array`, or, with `type`
+// set, table[type[i]] (Species: the same values, one byte read per particle instead of eight).
+struct ConstantColumn {
+  const double* array = nullptr;
+  const std::uint8_t* type = nullptr;
+  double table[2] = {0.0, 0.0};
+  __attribute__((always_inline)) double at(std::size_t i) const {
+    return type == nullptr ? array[i] : (type[i] != 0 ? table[1] : table[0]);
+  }
+};
+
+__attribute__((always_inline)) inline std::int64_t bits(double x) {
+  std::int64_t b;
+  std::memcpy(&b, &x, sizeof(b));
+  return b;
+}
+
+// Particles i .. i + 7 of column c, into out (an out-parameter: GCC warns of the baseline
+// clone's ABI for this function's vector return even where it is inlined).
+__attribute__((always_inline)) inline void load8(const ConstantColumn& c, std::size_t i, V8& out) {
+  if (c.type == nullptr) {
+    std::memcpy(&out, c.array + i, sizeof(V8));
+    return;
+  }
+  V8i t;
+  for (int q = 0; q < 8; ++q) t[q] = c.type[i + q];
+  // a bitwise select (all-ones lanes where the type is 1): exactly the table's values
+  const V8i big = t != 0, lo = V8i{} + bits(c.table[0]), hi = V8i{} + bits(c.table[1]);
+  const V8i v = (big & hi) | (~big & lo);
+  std::memcpy(&out, &v, sizeof(V8));
+}
+
+// The radii and spine half-lengths of p as the packing reads them: by type when the owner
+// set the field's species tables, else the arrays.
+inline ConstantColumn radius_column(const Particles& p, const Species& s) {
+  return s.on ? ConstantColumn{nullptr, p.type.data(), {s.R[0], s.R[1]}}
+              : ConstantColumn{p.R.data(), nullptr, {0.0, 0.0}};
+}
+inline ConstantColumn spine_column(const Particles& p, const Species& s) {
+  return s.on ? ConstantColumn{nullptr, p.type.data(), {s.a[0], s.a[1]}}
+              : ConstantColumn{p.a.data(), nullptr, {0.0, 0.0}};
+}
+
 // The packed inputs of disks [i0, i1) (see PackedDisk) into pk[0 .. i1 - i0): eight disks'
 // columns transposed into their rows at a time, the rest one by one.
 __attribute__((always_inline)) inline void
 pack_disks(std::size_t i0, std::size_t i1, const double* __restrict x, const double* __restrict y,
-           const double* __restrict R, PackedDisk* __restrict pk) {
+           const ConstantColumn& R, PackedDisk* __restrict pk) {
   std::size_t i = i0;
   for (; i + 8 <= i1; i += 8) {
     const V8 zero{};
-    const V8 cols[8] = {load8(x + i), load8(y + i), load8(R + i), zero, zero, zero, zero, zero};
+    V8 cols[8] = {load8(x + i), load8(y + i), zero, zero, zero, zero, zero, zero};
+    load8(R, i, cols[2]);
     V8 rows[8];
     transpose8<8>(cols, rows);
     for (int q = 0; q < 8; ++q) std::memcpy(&pk[i - i0 + q], &rows[q], sizeof(PackedDisk));
   }
-  for (; i < i1; ++i) pk[i - i0] = {x[i], y[i], R[i], 0.0};
+  for (; i < i1; ++i) pk[i - i0] = {x[i], y[i], R.at(i), 0.0};
 }
 
 // Columns x, y, R of the packed disks pk[idx[0..7]]: two 32-byte rows per register, then two
@@ -159,18 +203,19 @@ struct RodScratch {
 // particles' columns transposed into their eight rows at a time, the rest one by one.
 __attribute__((always_inline)) inline void
 pack_rods(std::size_t i0, std::size_t i1, const double* __restrict x, const double* __restrict y,
-          const double* __restrict ux, const double* __restrict uy, const double* __restrict a,
-          const double* __restrict R, PackedParticle* __restrict pk) {
+          const double* __restrict ux, const double* __restrict uy, const ConstantColumn& a,
+          const ConstantColumn& R, PackedParticle* __restrict pk) {
   std::size_t i = i0;
   for (; i + 8 <= i1; i += 8) {
     const V8 zero{};
-    const V8 cols[8] = {load8(x + i),  load8(y + i), load8(ux + i), load8(uy + i),
-                        load8(a + i),  load8(R + i), zero,          zero};
+    V8 cols[8] = {load8(x + i), load8(y + i), load8(ux + i), load8(uy + i), zero, zero, zero, zero};
+    load8(a, i, cols[4]);
+    load8(R, i, cols[5]);
     V8 rows[8];
     transpose8<8>(cols, rows);
     for (int q = 0; q < 8; ++q) std::memcpy(&pk[i - i0 + q], &rows[q], sizeof(V8));
   }
-  for (; i < i1; ++i) pk[i - i0] = {x[i], y[i], ux[i], uy[i], a[i], R[i], 0.0, 0.0};
+  for (; i < i1; ++i) pk[i - i0] = {x[i], y[i], ux[i], uy[i], a.at(i), R.at(i), 0.0, 0.0};
 }
 
 // Columns x, y, ux, uy, a, R of the packed rows pk[idx[0..7]], instead of 48 lane-by-lane loads.

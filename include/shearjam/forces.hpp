@@ -11,6 +11,7 @@
 #include "shearjam/neighbor_list.hpp"
 #include "shearjam/parallel.hpp"
 #include "shearjam/particles.hpp"
+#include "shearjam/species.hpp"
 
 namespace shearjam {
 
@@ -45,6 +46,10 @@ struct ForceField {
   // evaluation does not count p.a again (-1: not known, counted at every evaluation; a pass
   // over N, 3% of a dilute disk step at N = 262144).
   int known_disks = -1;
+  // Set by the same owner: its particles' per-species constants (species.hpp), which the
+  // packing of the forces-only kernels then reads by type instead of p.R and p.a (off: the
+  // arrays). The same bits either way.
+  Species species;
   // Threads of the forces-only evaluations of large systems (forces_blocks.cpp: the same bits
   // for any count). From parallel_min particles on, and with more than one block of
   // block_particles, those evaluations go by blocks on every thread count, one included, so

@@ -42,6 +42,7 @@ class BlowUp : public RunStopped {
 // division done at every step would give.
 struct Mobility {
   Doubles inv_area, e;
+  Species species; // species_of(p): the velocities read 1/A, I and e by type when on
   explicit Mobility(const Particles& p);
 };
 
@@ -107,6 +108,9 @@ public:
   // Whether step() may run both evaluations in one sweep (one thread, by blocks:
   // compute_forces_one_sweep; on by default). The same bits either way; off for comparisons.
   void set_one_sweep(bool on) { one_sweep_ = on; }
+  // Whether the per-particle passes read the particles' constants by type (species.hpp) when
+  // the particles allow it (on by default). The same bits either way; off for comparisons.
+  void set_species_tables(bool on);
   // Whether the corrector also counts the particles over the list's threshold at the state
   // after the step, so that the next step's list test takes that count instead of a pass of
   // its own (the same decision to the bit: the count is exact, against the same references).
@@ -194,6 +198,8 @@ private:
   bool one_sweep(Particles& p, Box& box, NeighborList& nl, std::int64_t n, const Second& s,
                  double rate, std::int64_t& moved);
   void check_crossed(std::int64_t n) const;
+  // A list test of this Heun's particles: disks_ and the species tables it counts with.
+  void own_test(NeighborList::MoveTest& t) const;
   [[noreturn]] void throw_nonfinite(std::int64_t n) const;
   void clear_turned(); // unmarks every angle turned_ marks
   // Wraps the particles outside the primary cell into it (the corrector counts them); with
@@ -221,6 +227,7 @@ private:
   std::vector<unsigned char> turned_;
   bool any_turned_ = false;
   Mobility mob_;
+  Species species_; // mob_'s tables as built (set_species_tables turns their use off and on)
   ForceField f_;
   ForceTotals tot_;
   // the state at step n and the first stage's rates (the second stage's live in a stack

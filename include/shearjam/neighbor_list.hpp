@@ -64,6 +64,10 @@ public:
     bool ok;
     double lx, ly, dg, thresh;
     bool disks = false;
+    // with species: the spine half-lengths by Particles::type (Species::a), read instead of
+    // p.a (the same values, so the same count)
+    bool species = false;
+    double a_of[2] = {0.0, 0.0};
     bool operator==(const MoveTest&) const = default; // the same test, field for field
   };
   MoveTest move_test(const Particles& p, const Box& box, double gamma_total) const;
