@@ -15,7 +15,8 @@ namespace {
 template <bool Typed> struct Constant {
   const std::uint8_t* __restrict type;
   double small, big;
-  Constant(const std::uint8_t* t, const double (&table)[2]) : type(t), small(table[0]), big(table[1]) {}
+  Constant(const std::uint8_t* t, const double (&table)[2])
+      : type(t), small(table[0]), big(table[1]) {}
   __attribute__((always_inline)) double operator()(const double* __restrict array,
                                                    std::size_t i) const {
     if constexpr (Typed)

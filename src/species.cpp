@@ -6,7 +6,9 @@ namespace shearjam {
 namespace {
 
 // Bitwise equality: +0 and -0 differ, a NaN equals itself, so "the same bits" is literal.
-bool same(double x, double y) { return std::memcmp(&x, &y, sizeof(double)) == 0; }
+bool same(double x, double y) {
+  return std::memcmp(&x, &y, sizeof(double)) == 0;
+}
 
 } // namespace
 

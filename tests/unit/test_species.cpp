@@ -58,13 +58,20 @@ TEST(Species, RefusedUnlessEveryParticleHasItsTypesConstants) {
 // from the same state: the same bits after 60 steps, every tenth sampled.
 TEST(Species, SameBitsAsTheArrays) {
   struct Case {
-    int variant;     // step_variant (9000 particles: blocks), or -1..-3 for N = 1024 (serial)
+    int variant; // step_variant (9000 particles: blocks), or -1..-3 for N = 1024 (serial)
     int threads;
     std::size_t block; // blocks of the split (512: the one sweep over 18 strips on one thread)
   };
-  const Case cases[] = {{0, 1, 512}, {1, 1, 512}, {2, 1, 512}, {3, 1, 512}, {0, 2, kBlockParticles},
-                        {1, 2, kBlockParticles}, {3, 2, kBlockParticles}, {-1, 1, kBlockParticles},
-                        {-2, 1, kBlockParticles}, {-3, 1, kBlockParticles}};
+  const Case cases[] = {{0, 1, 512},
+                        {1, 1, 512},
+                        {2, 1, 512},
+                        {3, 1, 512},
+                        {0, 2, kBlockParticles},
+                        {1, 2, kBlockParticles},
+                        {3, 2, kBlockParticles},
+                        {-1, 1, kBlockParticles},
+                        {-2, 1, kBlockParticles},
+                        {-3, 1, kBlockParticles}};
   for (const Case& c : cases) {
     System s = c.variant >= 0 ? testing_support::step_variant(c.variant, 2e-3)
                : c.variant == -3
