@@ -14,6 +14,7 @@ bool same(double x, double y) {
 
 Species species_of(const Particles& p) {
   Species s;
+  if (p.type.size() != p.size()) return s; // no types to key the tables by
   bool seen[2] = {false, false};
   for (std::size_t i = 0; i < p.size(); ++i) {
     const unsigned k = p.type[i];

@@ -52,6 +52,7 @@ TEST(Species, RefusedUnlessEveryParticleHasItsTypesConstants) {
   EXPECT_TRUE(off_after([](Particles& p) { p.type[7] = 2; }));
   EXPECT_TRUE(off_after([](Particles& p) { p.type[7] = 1; })); // a small particle called big
   EXPECT_TRUE(off_after([](Particles& p) { p.resize(0); }));
+  EXPECT_TRUE(off_after([](Particles& p) { p.type.clear(); }));
 }
 
 // Each system stepped with the tables and with the arrays (Heun::set_species_tables(false))
