@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <limits>
 
 #include "shearjam/geometry.hpp"
 #include "shearjam/multiversion.hpp"
@@ -26,9 +27,7 @@ namespace {
 // vectorises (a max reduction does not without -ffinite-math-only). Sheared box (strain dg
 // since the build, lx = ly = 1): eps_i = |r_i - r_ref,i - dg y_ref,i x| + a_i (|dtheta_i| + |dg|);
 // box scaled by (lx, ly), dg = 0: eps_i = |r_i - Lambda r_ref,i| + a_i |dtheta_i| (the factors
-// 1 and the zero change no bit of the sheared case). Spines = false: every particle is a disk
-// (a = 0), and a_i (...) = 0 exactly for finite angles, so the same count without reading them.
-template <bool Spines>
+// 1 and the zero change no bit of the sheared case).
 SHEARJAM_MULTIVERSION std::int64_t count_over(std::size_t b, std::size_t e, double lx, double ly,
                                               double dg, double thresh, const Particles& p,
                                               const double* __restrict xr,
@@ -41,14 +40,31 @@ SHEARJAM_MULTIVERSION std::int64_t count_over(std::size_t b, std::size_t e, doub
   for (std::size_t i = b; i < e; ++i) {
     const double dx = x[i] - lx * xr[i] - dg * yr[i];
     const double dy = y[i] - ly * yr[i];
-    double eps = std::sqrt(dx * dx + dy * dy);
-    if constexpr (Spines) eps = eps + a[i] * (std::abs(th[i] - thr[i]) + adg);
+    const double eps = std::sqrt(dx * dx + dy * dy) + a[i] * (std::abs(th[i] - thr[i]) + adg);
     over += !(eps < thresh);
   }
   return over;
 }
 
-// count_over<true> with each particle's a[i] read as a_of[type[i]] (the same value): one byte
+// Disks (a = 0): eps_i = |dr_i|, and sqrt(d^2) < thresh exactly when d^2 < sq_bound
+// (sqrt_bound), so the same count without a square root (one per particle and count: 2-3% of
+// a disk step at N = 1024).
+SHEARJAM_MULTIVERSION std::int64_t count_over_disks(std::size_t b, std::size_t e, double lx,
+                                                    double ly, double dg, double sq_bound,
+                                                    const Particles& p,
+                                                    const double* __restrict xr,
+                                                    const double* __restrict yr) {
+  const double *__restrict x = p.x.data(), *__restrict y = p.y.data();
+  std::int64_t over = 0;
+  for (std::size_t i = b; i < e; ++i) {
+    const double dx = x[i] - lx * xr[i] - dg * yr[i];
+    const double dy = y[i] - ly * yr[i];
+    over += !(dx * dx + dy * dy < sq_bound);
+  }
+  return over;
+}
+
+// count_over with each particle's a[i] read as a_of[type[i]] (the same value): one byte
 // per particle instead of eight.
 SHEARJAM_MULTIVERSION std::int64_t count_over_types(std::size_t b, std::size_t e, double lx,
                                                     double ly, double dg, double thresh,
@@ -73,12 +89,23 @@ SHEARJAM_MULTIVERSION std::int64_t count_over_types(std::size_t b, std::size_t e
 
 } // namespace
 
+double sqrt_bound(double t) {
+  if (!(t > 0.0)) return 0.0; // sqrt(d^2) >= 0 >= t: every d^2 counts, as !(d^2 < 0) does
+  constexpr double inf = std::numeric_limits<double>::infinity();
+  // {q : sqrt(q) >= t} is [bound, inf) since sqrt is correctly rounded, hence monotone; t^2
+  // lies within a few doubles of its lower end
+  double q = t * t;
+  while (q > 0.0 && std::sqrt(q) >= t) q = std::nextafter(q, 0.0);
+  while (std::sqrt(q) < t) q = std::nextafter(q, inf);
+  return q;
+}
+
 NeighborList::MoveTest NeighborList::sheared_test(double gamma_total) const {
   const double dg = gamma_total - gamma_ref_;
   // Valid when 2 max_i eps_i + |dgamma| (dmax + skin) < skin, i.e. every eps_i below the
   // threshold.
   const double thresh = 0.5 * (skin_ - std::abs(dg) * (dmax_ + skin_));
-  return {thresh > 0.0, 1.0, 1.0, dg, thresh};
+  return {thresh > 0.0, 1.0, 1.0, dg, thresh, sqrt_bound(thresh)};
 }
 
 NeighborList::MoveTest NeighborList::scaled_test(const Particles& p, const Box& box) const {
@@ -88,7 +115,7 @@ NeighborList::MoveTest NeighborList::scaled_test(const Particles& p, const Box& 
   if (!(range_ > 0.0)) range_ = list_range(p); // constant for the particles: once per build
   // Valid when shrink range / lambda_min + 2 max_i eps_i < skin, i.e. every eps_i below:
   const double thresh = 0.5 * (skin_ - shrink * range_ / std::min(lx, ly));
-  return {thresh > 0.0, lx, ly, 0.0, thresh};
+  return {thresh > 0.0, lx, ly, 0.0, thresh, sqrt_bound(thresh)};
 }
 
 NeighborList::MoveTest NeighborList::move_test(const Particles& p, const Box& box,
@@ -102,9 +129,10 @@ std::int64_t NeighborList::count_moved(const MoveTest& t, const Particles& p, st
   if (!t.disks && t.species)
     return count_over_types(b, e, t.lx, t.ly, t.dg, t.thresh, p, t.a_of, xr_.data(), yr_.data(),
                             thr_.data());
+  // disks: a_i (...) = 0 exactly for finite angles, so the same count without reading them
   if (t.disks)
-    return count_over<false>(b, e, t.lx, t.ly, t.dg, t.thresh, p, xr_.data(), yr_.data(), nullptr);
-  return count_over<true>(b, e, t.lx, t.ly, t.dg, t.thresh, p, xr_.data(), yr_.data(), thr_.data());
+    return count_over_disks(b, e, t.lx, t.ly, t.dg, t.sq_bound, p, xr_.data(), yr_.data());
+  return count_over(b, e, t.lx, t.ly, t.dg, t.thresh, p, xr_.data(), yr_.data(), thr_.data());
 }
 
 bool NeighborList::passes(const MoveTest& t, const Particles& p) const {

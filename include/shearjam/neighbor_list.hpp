@@ -25,6 +25,10 @@
 
 namespace shearjam {
 
+// The smallest double q >= 0 with sqrt(q) >= t, for t > 0 (0 otherwise): for every d2,
+// sqrt(d2) < t exactly when d2 < q.
+double sqrt_bound(double t);
+
 class NeighborList {
 public:
   // skin > 0, units of 2R_s.
@@ -63,6 +67,9 @@ public:
   struct MoveTest {
     bool ok;
     double lx, ly, dg, thresh;
+    // the smallest d^2 >= 0 with sqrt(d^2) >= thresh (sqrt_bound): the disks' count compares
+    // d^2 with it, without a square root, and decides exactly as sqrt(d^2) < thresh would
+    double sq_bound = 0.0;
     bool disks = false;
     // with species: the spine half-lengths by Particles::type (Species::a), read instead of
     // p.a (the same values, so the same count)
