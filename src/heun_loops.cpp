@@ -9,23 +9,6 @@
 namespace shearjam::detail {
 namespace {
 
-// A per-particle constant: the particle's entry of an array, or (Typed) its type's entry of a
-// two-entry table (Species: the same value, one byte read instead of eight). The table's
-// values are copied in, so that the loops keep them in registers and vectorise.
-template <bool Typed> struct Constant {
-  const std::uint8_t* __restrict type;
-  double small, big;
-  Constant(const std::uint8_t* t, const double (&table)[2])
-      : type(t), small(table[0]), big(table[1]) {}
-  __attribute__((always_inline)) double operator()(const double* __restrict array,
-                                                   std::size_t i) const {
-    if constexpr (Typed)
-      return type[i] != 0 ? big : small;
-    else
-      return array[i];
-  }
-};
-
 // overdamped_velocities for particles [b, e), into vx[0 .. e - b) (and vy, w). Pure = false: simple
 // shear at `rate` (Eq. 18-19); Pure = true: pure shear at eps_dot = `rate` in box units (no affine
 // term; the host turns a rod at -e eps_dot sin 2theta, drag_general.hpp). Separate instances, so
@@ -42,7 +25,7 @@ SHEARJAM_MULTIVERSION void velocities_range(const Particles& p, const Mobility& 
                *__restrict fx = f.fx.data(), *__restrict fy = f.fy.data(),
                *__restrict tau = f.tau.data(), *__restrict ux = f.ux.data(),
                *__restrict uy = f.uy.data();
-  const Constant<Typed> c_ia(p.type.data(), m.species.inv_area), c_I(p.type.data(), m.species.I),
+  const ByType<Typed> c_ia(p.type.data(), m.species.inv_area), c_I(p.type.data(), m.species.I),
       c_e(p.type.data(), m.species.e);
   const double disks = f.disks ? 0.0 : 1.0;
   for (std::size_t i = b; i < e_; ++i) {
@@ -74,7 +57,7 @@ SHEARJAM_MULTIVERSION void velocities_disks(const Particles& p, const Mobility& 
                                             double* __restrict vy, double* __restrict w) {
   const double *__restrict y = p.y.data(), *__restrict inv_area = m.inv_area.data(),
                *__restrict fx = f.fx.data(), *__restrict fy = f.fy.data();
-  const Constant<Typed> c_ia(p.type.data(), m.species.inv_area);
+  const ByType<Typed> c_ia(p.type.data(), m.species.inv_area);
   const double w0 = disk_spin(rate);
   for (std::size_t i = b; i < e_; ++i) {
     const double inv_a = c_ia(inv_area, i);

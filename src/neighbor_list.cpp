@@ -8,6 +8,7 @@
 #include "shearjam/geometry.hpp"
 #include "shearjam/multiversion.hpp"
 #include "shearjam/parallel.hpp"
+#include "shearjam/species.hpp"
 #include "shearjam/trig.hpp"
 
 namespace shearjam {
@@ -28,19 +29,23 @@ namespace {
 // since the build, lx = ly = 1): eps_i = |r_i - r_ref,i - dg y_ref,i x| + a_i (|dtheta_i| + |dg|);
 // box scaled by (lx, ly), dg = 0: eps_i = |r_i - Lambda r_ref,i| + a_i |dtheta_i| (the factors
 // 1 and the zero change no bit of the sheared case).
+// Typed: a_i by type (MoveTest::species), the same values as p.a.
+template <bool Typed>
 SHEARJAM_MULTIVERSION std::int64_t count_over(std::size_t b, std::size_t e, double lx, double ly,
                                               double dg, double thresh, const Particles& p,
+                                              const double (&a_of)[2],
                                               const double* __restrict xr,
                                               const double* __restrict yr,
                                               const double* __restrict thr) {
   const double adg = std::abs(dg);
   const double *__restrict x = p.x.data(), *__restrict y = p.y.data(),
-               *__restrict th = p.theta.data(), *__restrict a = p.a.data();
+               *__restrict th = p.theta.data(), *__restrict pa = p.a.data();
+  const ByType<Typed> a(p.type.data(), a_of);
   std::int64_t over = 0;
   for (std::size_t i = b; i < e; ++i) {
     const double dx = x[i] - lx * xr[i] - dg * yr[i];
     const double dy = y[i] - ly * yr[i];
-    const double eps = std::sqrt(dx * dx + dy * dy) + a[i] * (std::abs(th[i] - thr[i]) + adg);
+    const double eps = std::sqrt(dx * dx + dy * dy) + a(pa, i) * (std::abs(th[i] - thr[i]) + adg);
     over += !(eps < thresh);
   }
   return over;
@@ -60,29 +65,6 @@ SHEARJAM_MULTIVERSION std::int64_t count_over_disks(std::size_t b, std::size_t e
     const double dx = x[i] - lx * xr[i] - dg * yr[i];
     const double dy = y[i] - ly * yr[i];
     over += !(dx * dx + dy * dy < sq_bound);
-  }
-  return over;
-}
-
-// count_over with each particle's a[i] read as a_of[type[i]] (the same value): one byte
-// per particle instead of eight.
-SHEARJAM_MULTIVERSION std::int64_t count_over_types(std::size_t b, std::size_t e, double lx,
-                                                    double ly, double dg, double thresh,
-                                                    const Particles& p, const double* a_of,
-                                                    const double* __restrict xr,
-                                                    const double* __restrict yr,
-                                                    const double* __restrict thr) {
-  const double adg = std::abs(dg), a0 = a_of[0], a1 = a_of[1];
-  const double *__restrict x = p.x.data(), *__restrict y = p.y.data(),
-               *__restrict th = p.theta.data();
-  const std::uint8_t* __restrict type = p.type.data();
-  std::int64_t over = 0;
-  for (std::size_t i = b; i < e; ++i) {
-    const double dx = x[i] - lx * xr[i] - dg * yr[i];
-    const double dy = y[i] - ly * yr[i];
-    const double a = type[i] != 0 ? a1 : a0;
-    const double eps = std::sqrt(dx * dx + dy * dy) + a * (std::abs(th[i] - thr[i]) + adg);
-    over += !(eps < thresh);
   }
   return over;
 }
@@ -126,13 +108,13 @@ NeighborList::MoveTest NeighborList::move_test(const Particles& p, const Box& bo
 
 std::int64_t NeighborList::count_moved(const MoveTest& t, const Particles& p, std::size_t b,
                                        std::size_t e) const {
-  if (!t.disks && t.species)
-    return count_over_types(b, e, t.lx, t.ly, t.dg, t.thresh, p, t.a_of, xr_.data(), yr_.data(),
-                            thr_.data());
   // disks: a_i (...) = 0 exactly for finite angles, so the same count without reading them
   if (t.disks)
     return count_over_disks(b, e, t.lx, t.ly, t.dg, t.sq_bound, p, xr_.data(), yr_.data());
-  return count_over(b, e, t.lx, t.ly, t.dg, t.thresh, p, xr_.data(), yr_.data(), thr_.data());
+  return t.species ? count_over<true>(b, e, t.lx, t.ly, t.dg, t.thresh, p, t.a_of, xr_.data(),
+                                     yr_.data(), thr_.data())
+                   : count_over<false>(b, e, t.lx, t.ly, t.dg, t.thresh, p, t.a_of, xr_.data(),
+                                      yr_.data(), thr_.data());
 }
 
 bool NeighborList::passes(const MoveTest& t, const Particles& p) const {

@@ -24,4 +24,21 @@ struct Species {
 // polydispersity, or no particles), and the kernels then read the arrays.
 Species species_of(const Particles& p);
 
+// A per-particle constant in a loop over particles: its entry of an array, or (Typed) its
+// type's entry of a two-entry table of Species (the same value: one byte read instead of
+// eight). The table is copied in, so that the loops keep it in registers and vectorise.
+template <bool Typed> struct ByType {
+  const std::uint8_t* __restrict type;
+  double small, big;
+  ByType(const std::uint8_t* t, const double (&table)[2])
+      : type(t), small(table[0]), big(table[1]) {}
+  __attribute__((always_inline)) double operator()(const double* __restrict array,
+                                                   std::size_t i) const {
+    if constexpr (Typed)
+      return type[i] != 0 ? big : small;
+    else
+      return array[i];
+  }
+};
+
 } // namespace shearjam
