@@ -4,7 +4,7 @@
 // falls on both alike. Prints the median and mean over rounds of time(A) / time(B) per chunk
 // (> 1: B is faster) and each side's median ns per particle-step. Pin it (taskset -c 1).
 //   shearjam_bench_ab A.gsd B.gsd N ALPHA PHI [ROUNDS (16)] [STEPS per chunk] [THREADS (1)]
-//                     [two-evaluations-A | fresh-count-A | arrays-A]
+//                     [two-evaluations-A | fresh-count-A | arrays-A | no-ring-A]
 // Both step as shearjam run does (Heun::set_carry_count), unless:
 // two-evaluations-A: A's steps run their two evaluations one after the other, B's in one sweep
 // (Heun::set_one_sweep; one thread by blocks only), the same bits: pass the same state twice.
@@ -12,6 +12,8 @@
 // takes the count of its corrector (the same bits: pass the same state twice).
 // arrays-A: A's per-particle passes read R, a, 1/A, I and e from their arrays, B's by type
 // (Heun::set_species_tables; the same bits: pass the same state twice).
+// no-ring-A: A's one-sweep steps keep the blocks' forces in the arrays of N, B's in in-flight
+// scratch (Heun::set_force_ring; the same bits: pass the same state twice).
 // STEPS defaults to 2e7 / N (about half a second of disks). Rate 1e-4, the rest the defaults
 // of shearjam run; 100 warm-up steps each.
 #include <algorithm>
@@ -31,7 +33,7 @@ using shearjam::bench::median;
 int main(int argc, char** argv) {
   if (argc < 6) {
     std::fprintf(stderr, "usage: shearjam_bench_ab A.gsd B.gsd N ALPHA PHI [ROUNDS] [STEPS] "
-                         "[THREADS] [two-evaluations-A | fresh-count-A | arrays-A]\n");
+                         "[THREADS] [two-evaluations-A | fresh-count-A | arrays-A | no-ring-A]\n");
     return 2;
   }
   const long N = std::atol(argv[3]);
@@ -41,10 +43,10 @@ int main(int argc, char** argv) {
   const int threads = argc > 8 ? std::atoi(argv[8]) : 1;
   const std::string mode = argc > 9 ? argv[9] : "";
   const bool two_a = mode == "two-evaluations-A", fresh_a = mode == "fresh-count-A",
-             arrays_a = mode == "arrays-A";
-  if (argc > 9 && !two_a && !fresh_a && !arrays_a) {
-    std::fprintf(stderr, "bench_ab: the 9th argument must be two-evaluations-A, fresh-count-A "
-                         "or arrays-A\n");
+             arrays_a = mode == "arrays-A", no_ring_a = mode == "no-ring-A";
+  if (argc > 9 && !two_a && !fresh_a && !arrays_a && !no_ring_a) {
+    std::fprintf(stderr, "bench_ab: the 9th argument must be two-evaluations-A, fresh-count-A, "
+                         "arrays-A or no-ring-A\n");
     return 2;
   }
   if (N < 1 || rounds < 1 || steps < 1 || threads < 1) {
@@ -55,6 +57,7 @@ int main(int argc, char** argv) {
   System* s[2] = {&a, &b};
   for (System* x : s) x->heun.set_carry_count(true); // as shearjam run steps
   if (two_a) a.heun.set_one_sweep(false);
+  if (no_ring_a) a.heun.set_force_ring(false);
   if (fresh_a) a.heun.set_carry_count(false);
   if (arrays_a) a.heun.set_species_tables(false);
   for (System* x : s) {

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <stdexcept>
 
 #include "shearjam/contact.hpp"
 #include "shearjam/multiversion.hpp"
@@ -9,6 +10,11 @@
 #include "pair_scatter.hpp"
 
 namespace shearjam {
+
+void ForceField::rows_outside_view() {
+  throw std::logic_error("ForceField::rows: particles outside the block being finished");
+}
+
 namespace {
 
 // Raw pointers and box constants of one evaluation, unpacked into locals by each loop: locals,

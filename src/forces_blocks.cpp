@@ -32,12 +32,14 @@ bool torques_stay_zero(const ForceField& f) {
   return f.disks && f.known_disks == 1;
 }
 
-// Spine directions and packed inputs of particles [i0, i0 + m), the inputs into pk[0 .. m).
+// Spine directions of particles [i0, i0 + m) into ux[0 .. m), uy[0 .. m) (the arrays of N
+// from i0, or a block's in-flight scratch) and their packed inputs into pk[0 .. m).
 SHEARJAM_MULTIVERSION void prepare_rods(std::size_t i0, std::size_t m, const Particles& p,
-                                        ForceField& f, PackedParticle* pk) {
-  sin_cos_array(p.theta.data() + i0, f.uy.data() + i0, f.ux.data() + i0, m);
-  detail::pack_rods(i0, i0 + m, p.x.data(), p.y.data(), f.ux.data(), f.uy.data(),
-                    spine_column(p, f.species), radius_column(p, f.species), pk);
+                                        const ForceField& f, double* ux, double* uy,
+                                        PackedParticle* pk) {
+  sin_cos_array(p.theta.data() + i0, uy, ux, m);
+  detail::pack_rods(i0, i0 + m, p.x.data(), p.y.data(), ux, uy, spine_column(p, f.species),
+                    radius_column(p, f.species), pk);
 }
 
 SHEARJAM_MULTIVERSION void prepare_disks(std::size_t i0, std::size_t m, const Particles& p,
@@ -152,7 +154,7 @@ namespace detail {
 // memory and read again by the pairs between blocks half a sweep later: 64 B per disk and
 // 128 B per rod per evaluation at large N; docs/performance.md, session 19.)
 void run_block(std::size_t t, std::size_t w, const Particles& p, ImageBox b, ForceField& f,
-               ForceTotals* tallies) {
+               ForceTotals* tallies, const BlockRows* out) {
   const BlockSplit& s = f.split;
   const std::size_t n = p.size(), o = w * f.block_particles;
   ForceTotals& tally = tallies[t];
@@ -160,9 +162,15 @@ void run_block(std::size_t t, std::size_t w, const Particles& p, ImageBox b, For
   PackedDisk* dk = f.disks ? f.block_disk_pack.data() + o : nullptr;
   PackedParticle* rk = f.disks ? nullptr : f.block_pack.data() + o;
   double *lx = f.block_fx.data() + o, *ly = f.block_fy.data() + o, *lt = f.block_tau.data() + o;
+  if (out) lx = out->fx, ly = out->fy, lt = out->tau; // (disks: no torque in the slot)
   std::size_t m = 0; // the block's particles
   for_block_runs(s, t, n, [&](std::size_t i0, std::size_t i1) {
-    f.disks ? prepare_disks(i0, i1 - i0, p, f, dk + m) : prepare_rods(i0, i1 - i0, p, f, rk + m);
+    if (f.disks)
+      prepare_disks(i0, i1 - i0, p, f, dk + m);
+    else if (out)
+      prepare_rods(i0, i1 - i0, p, f, out->ux + m, out->uy + m, rk + m);
+    else
+      prepare_rods(i0, i1 - i0, p, f, f.ux.data() + i0, f.uy.data() + i0, rk + m);
     m += i1 - i0;
   });
   std::fill(lx, lx + m, 0.0);
@@ -175,18 +183,23 @@ void run_block(std::size_t t, std::size_t w, const Particles& p, ImageBox b, For
   else
     rod_range(k0, k1, s.own_first.data(), s.own_nbr.data(), rk, b, lx, ly, lt, tally);
   report_particles(tally, [&](std::int32_t l) { return s.particle_of(t, l); });
+  // the sums to the arrays of N (not with `out`: they stay in the slot); the disks' torques
+  // stay there either way
   std::size_t l = 0;
-  for_block_runs(s, t, n, [&](std::size_t i0, std::size_t i1) {
-    const std::size_t r = i1 - i0;
-    std::copy(lx + l, lx + l + r, f.fx.begin() + static_cast<std::ptrdiff_t>(i0));
-    std::copy(ly + l, ly + l + r, f.fy.begin() + static_cast<std::ptrdiff_t>(i0));
-    if (!f.disks)
-      std::copy(lt + l, lt + l + r, f.tau.begin() + static_cast<std::ptrdiff_t>(i0));
-    else if (torques)
-      std::fill(f.tau.begin() + static_cast<std::ptrdiff_t>(i0),
-                f.tau.begin() + static_cast<std::ptrdiff_t>(i1), 0.0);
-    l += r;
-  });
+  if (!out || (f.disks && torques))
+    for_block_runs(s, t, n, [&](std::size_t i0, std::size_t i1) {
+      const std::size_t r = i1 - i0;
+      if (!out) {
+        std::copy(lx + l, lx + l + r, f.fx.begin() + static_cast<std::ptrdiff_t>(i0));
+        std::copy(ly + l, ly + l + r, f.fy.begin() + static_cast<std::ptrdiff_t>(i0));
+        if (!f.disks)
+          std::copy(lt + l, lt + l + r, f.tau.begin() + static_cast<std::ptrdiff_t>(i0));
+      }
+      if (f.disks && torques)
+        std::fill(f.tau.begin() + static_cast<std::ptrdiff_t>(i0),
+                  f.tau.begin() + static_cast<std::ptrdiff_t>(i1), 0.0);
+      l += r;
+    });
   const auto q0 = static_cast<std::size_t>(s.slot_start[t]),
              q1 = static_cast<std::size_t>(s.slot_start[t + 1]);
   const std::int32_t* loc = s.slot_local.data();
@@ -219,16 +232,43 @@ void run_group(std::size_t g, ImageBox b, ForceField& f, ForceTotals* tallies) {
 // Block q's forces made final (own sum + its slots, other block increasing), then the
 // caller's pass over its runs of chunks, so that the pass streams (chunk by chunk, alternating
 // between the halves, it was 6% slower on one thread: disks, N = 16384).
-void finish_block(std::size_t q, std::size_t n, ForceField& f, const ChunkPass* then) {
+void finish_block(std::size_t q, std::size_t n, ForceField& f, const ChunkPass* then,
+                  const BlockRows* out) {
   const BlockSplit& s = f.split;
   const bool torques = !torques_stay_zero(f);
-  for (std::int32_t k = s.slot_start[q]; k < s.slot_start[q + 1]; ++k) {
-    const auto i = static_cast<std::size_t>(s.slot_particle[k]);
-    f.fx[i] += f.cfx[k];
-    f.fy[i] += f.cfy[k];
-    if (torques) f.tau[i] += f.ctau[k];
+  if (!out) {
+    for (std::int32_t k = s.slot_start[q]; k < s.slot_start[q + 1]; ++k) {
+      const auto i = static_cast<std::size_t>(s.slot_particle[k]);
+      f.fx[i] += f.cfx[k];
+      f.fy[i] += f.cfy[k];
+      if (torques) f.tau[i] += f.ctau[k];
+    }
+    if (then) for_block_runs(s, q, n, *then);
+    return;
   }
-  if (then) for_block_runs(s, q, n, *then);
+  // the same additions into the slot, at the particle's local index (disks: torques in the
+  // arrays of N)
+  for (std::int32_t k = s.slot_start[q]; k < s.slot_start[q + 1]; ++k) {
+    const auto l = static_cast<std::size_t>(s.slot_local[k]);
+    out->fx[l] += f.cfx[k];
+    out->fy[l] += f.cfy[k];
+    if (!f.disks)
+      out->tau[l] += f.ctau[k];
+    else if (torques)
+      f.tau[static_cast<std::size_t>(s.slot_particle[k])] += f.ctau[k];
+  }
+  if (!then) return;
+  std::size_t l = 0;
+  for_block_runs(s, q, n, [&](std::size_t i0, std::size_t i1) {
+    const ForceRows r =
+        f.disks ? ForceRows{out->fx + l, out->fy + l, f.tau.data() + i0, f.ux.data() + i0,
+                            f.uy.data() + i0}
+                : ForceRows{out->fx + l, out->fy + l, out->tau + l, out->ux + l, out->uy + l};
+    f.view = {true, i0, i1, r};
+    (*then)(i0, i1);
+    l += i1 - i0;
+  });
+  f.view.on = false;
 }
 
 void prepare_blocks(const Particles& p, const NeighborList& nl, ForceField& f) {

@@ -34,16 +34,21 @@ template <class F> void for_block_runs(const BlockSplit& s, std::size_t t, std::
 void prepare_blocks(const Particles& p, const NeighborList& nl, ForceField& f);
 
 // Block t's positions packed into thread scratch w and its own pairs summed into f.fx, f.fy,
-// f.tau; its slots' packed inputs filled and their sums zeroed. Blow-ups in tallies[t].
+// f.tau (with `out`: into out's rows in the block's local numbering, its spine directions too,
+// and nothing into the arrays of N but the disks' torques); its slots' packed inputs filled
+// and their sums zeroed. Blow-ups in tallies[t].
 void run_block(std::size_t t, std::size_t w, const Particles& p, ImageBox b, ForceField& f,
-               ForceTotals* tallies);
+               ForceTotals* tallies, const BlockRows* out = nullptr);
 
 // Group g's pairs into their slots (both its blocks must have run). Blow-ups in
 // tallies[blocks + g].
 void run_group(std::size_t g, ImageBox b, ForceField& f, ForceTotals* tallies);
 
-// Block q's forces made final (its slots added), then `then` over its runs of chunks.
-void finish_block(std::size_t q, std::size_t n, ForceField& f, const ChunkPass* then);
+// Block q's forces made final (its slots added), then `then` over its runs of chunks. With
+// `out` (where run_block summed them), the slots are added there and `then` reads them through
+// f.rows (f.view set for each run).
+void finish_block(std::size_t q, std::size_t n, ForceField& f, const ChunkPass* then,
+                  const BlockRows* out = nullptr);
 
 // The blow-ups of every task into tot: counted, and the first one in task order.
 void collect_tallies(const std::vector<ForceTotals>& tallies, ForceTotals& tot);

@@ -44,9 +44,44 @@ struct Sweep {
   Stage stage[2];
   bool crossed = false, stopped = false; // spines crossed in the first stage; second stopped
 
+  // The in-flight slot r's rows (f.ring_*: block_particles each).
+  BlockRows slot(std::int32_t r) const {
+    const std::size_t o = static_cast<std::size_t>(r) * f.block_particles;
+    if (f.disks) return {f.ring_fx.data() + o, f.ring_fy.data() + o, nullptr, nullptr, nullptr};
+    return {f.ring_fx.data() + o, f.ring_fy.data() + o, f.ring_tau.data() + o,
+            f.ring_ux.data() + o, f.ring_uy.data() + o};
+  }
+
+  // A slot for block q at stage k: the most recently freed one (still in cache), or a new one
+  // (the arrays grow to the most blocks in flight, in the first sweep of a split: the schedule
+  // is fixed by the split and the order, so steady stepping does not allocate).
+  void take(int k, std::size_t q) {
+    std::int32_t r;
+    if (f.ring_free.empty()) {
+      r = static_cast<std::int32_t>(f.ring_slots++);
+      const std::size_t size = f.ring_slots * f.block_particles;
+      for (Doubles* v : {&f.ring_fx, &f.ring_fy, &f.ring_tau, &f.ring_ux, &f.ring_uy})
+        if (v->size() < size && (!f.disks || v == &f.ring_fx || v == &f.ring_fy)) v->resize(size);
+    } else {
+      r = f.ring_free.back();
+      f.ring_free.pop_back();
+    }
+    f.ring_of[static_cast<std::size_t>(k) * f.split.blocks + q] = r;
+  }
+  std::int32_t slot_of(int k, std::size_t q) const {
+    return f.ring_of[static_cast<std::size_t>(k) * f.split.blocks + q];
+  }
+
   // Block q's forces of stage k are final: its pass, and after the first its second stage.
   void finish(int k, std::size_t q) {
-    finish_block(q, p.size(), f, k == 0 ? &pass.first : &pass.second);
+    const ChunkPass* then = k == 0 ? &pass.first : &pass.second;
+    if (f.ring) {
+      const BlockRows out = slot(slot_of(k, q));
+      finish_block(q, p.size(), f, then, &out);
+      f.ring_free.push_back(slot_of(k, q));
+    } else {
+      finish_block(q, p.size(), f, then);
+    }
     stage[k].state[q] = kFinished;
     if (k == 1) return;
     stopped = stopped || crossed || *pass.stop;
@@ -58,7 +93,13 @@ struct Sweep {
   void run(int k, std::size_t q) {
     const BlockSplit& s = f.split;
     Stage& st = stage[k];
-    run_block(q, 0, p, st.b, f, st.tally);
+    if (f.ring) {
+      take(k, q);
+      const BlockRows out = slot(slot_of(k, q));
+      run_block(q, 0, p, st.b, f, st.tally, &out);
+    } else {
+      run_block(q, 0, p, st.b, f, st.tally);
+    }
     crossed = crossed || (k == 0 && st.tally[q].crossed > 0);
     st.state[q] = kRan;
     for (std::int32_t r = s.block_group_start[q]; r < s.block_group_start[q + 1]; ++r) {
@@ -145,6 +186,14 @@ bool compute_forces_one_sweep(const Particles& p, const Box& box1, const Box& bo
   f.tally2.assign(f.tally.size(), ForceTotals{});
   f.sweep_state.assign(2 * B, kWaiting);
   f.sweep_pending.resize(2 * B);
+  f.ring_of.resize(2 * B);
+  // (slots of another size, or made for disks: made again)
+  if (f.ring_block != f.block_particles ||
+      (!f.disks && f.ring_tau.size() < f.ring_slots * f.block_particles))
+    f.ring_slots = 0, f.ring_block = f.block_particles;
+  // every slot free, the lowest on top (a new split may need more: Sweep::take)
+  f.ring_free.clear();
+  for (std::size_t r = f.ring_slots; r-- > 0;) f.ring_free.push_back(static_cast<std::int32_t>(r));
   for (std::size_t q = 0; q < B; ++q)
     f.sweep_pending[q] = f.sweep_pending[B + q] =
         s.block_group_start[q + 1] - s.block_group_start[q];

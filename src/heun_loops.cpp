@@ -20,29 +20,30 @@ SHEARJAM_MULTIVERSION void velocities_range(const Particles& p, const Mobility& 
                                             double* __restrict vy, double* __restrict w) {
   // Raw, non-aliasing pointers: through the vectors' members every store to vx could change
   // them, which keeps the loop from vectorising.
+  // (the forces of particle i at [i - b]: the arrays of N, or a one-sweep block's scratch)
+  const ForceRows r = f.rows(b, e_);
   const double *__restrict y = p.y.data(), *__restrict I = p.I.data(),
                *__restrict inv_area = m.inv_area.data(), *__restrict e = m.e.data(),
-               *__restrict fx = f.fx.data(), *__restrict fy = f.fy.data(),
-               *__restrict tau = f.tau.data(), *__restrict ux = f.ux.data(),
-               *__restrict uy = f.uy.data();
+               *__restrict fx = r.fx, *__restrict fy = r.fy, *__restrict tau = r.tau,
+               *__restrict ux = r.ux, *__restrict uy = r.uy;
   const ByType<Typed> c_ia(p.type.data(), m.species.inv_area), c_I(p.type.data(), m.species.I),
       c_e(p.type.data(), m.species.e);
   const double disks = f.disks ? 0.0 : 1.0;
   for (std::size_t i = b; i < e_; ++i) {
     const double inv_a = c_ia(inv_area, i), Ii = c_I(I, i), ei = c_e(e, i);
     if constexpr (Pure) {
-      vx[i - b] = fx[i] * inv_a;
-      vy[i - b] = fy[i] * inv_a;
+      vx[i - b] = fx[i - b] * inv_a;
+      vy[i - b] = fy[i - b] * inv_a;
       // sin 2theta = 2 ux uy from the pair loop's spine directions (unset for disks: e = 0)
-      const double s2 = disks * (2.0 * ux[i] * uy[i]);
-      w[i - b] = -rate * ei * s2 + tau[i] * inv_a / Ii;
+      const double s2 = disks * (2.0 * ux[i - b] * uy[i - b]);
+      w[i - b] = -rate * ei * s2 + tau[i - b] * inv_a / Ii;
     } else {
-      vx[i - b] = rate * y[i] + fx[i] * inv_a;
-      vy[i - b] = fy[i] * inv_a;
+      vx[i - b] = rate * y[i] + fx[i - b] * inv_a;
+      vy[i - b] = fy[i - b] * inv_a;
       // f(theta) of Eq. 15 with cos 2theta = ux^2 - uy^2 from the pair loop's spine directions
       // (unset for disks, whose f is 1/2).
-      const double c2 = disks * (ux[i] * ux[i] - uy[i] * uy[i]);
-      w[i - b] = -rate * drag_f_e(c2, ei) + tau[i] * inv_a / Ii;
+      const double c2 = disks * (ux[i - b] * ux[i - b] - uy[i - b] * uy[i - b]);
+      w[i - b] = -rate * drag_f_e(c2, ei) + tau[i - b] * inv_a / Ii;
     }
   }
 }
@@ -55,14 +56,15 @@ SHEARJAM_MULTIVERSION void velocities_disks(const Particles& p, const Mobility& 
                                             const ForceField& f, double rate, std::size_t b,
                                             std::size_t e_, double* __restrict vx,
                                             double* __restrict vy, double* __restrict w) {
+  const ForceRows r = f.rows(b, e_);
   const double *__restrict y = p.y.data(), *__restrict inv_area = m.inv_area.data(),
-               *__restrict fx = f.fx.data(), *__restrict fy = f.fy.data();
+               *__restrict fx = r.fx, *__restrict fy = r.fy;
   const ByType<Typed> c_ia(p.type.data(), m.species.inv_area);
   const double w0 = disk_spin(rate);
   for (std::size_t i = b; i < e_; ++i) {
     const double inv_a = c_ia(inv_area, i);
-    vx[i - b] = rate * y[i] + fx[i] * inv_a;
-    vy[i - b] = fy[i] * inv_a;
+    vx[i - b] = rate * y[i] + fx[i - b] * inv_a;
+    vy[i - b] = fy[i - b] * inv_a;
     if constexpr (Spin) w[i - b] = w0;
   }
 }

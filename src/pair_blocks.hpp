@@ -200,7 +200,8 @@ struct RodScratch {
 };
 
 // The packed inputs of particles [i0, i1) (see PackedParticle) into pk[0 .. i1 - i0): eight
-// particles' columns transposed into their eight rows at a time, the rest one by one.
+// particles' columns transposed into their eight rows at a time, the rest one by one. x, y, a
+// and R are indexed by particle, the spine directions from i0 (ux[0] is particle i0's).
 __attribute__((always_inline)) inline void
 pack_rods(std::size_t i0, std::size_t i1, const double* __restrict x, const double* __restrict y,
           const double* __restrict ux, const double* __restrict uy, const ConstantColumn& a,
@@ -208,14 +209,16 @@ pack_rods(std::size_t i0, std::size_t i1, const double* __restrict x, const doub
   std::size_t i = i0;
   for (; i + 8 <= i1; i += 8) {
     const V8 zero{};
-    V8 cols[8] = {load8(x + i), load8(y + i), load8(ux + i), load8(uy + i), zero, zero, zero, zero};
+    V8 cols[8] = {load8(x + i), load8(y + i), load8(ux + (i - i0)), load8(uy + (i - i0)),
+                  zero, zero, zero, zero};
     load8(a, i, cols[4]);
     load8(R, i, cols[5]);
     V8 rows[8];
     transpose8<8>(cols, rows);
     for (int q = 0; q < 8; ++q) std::memcpy(&pk[i - i0 + q], &rows[q], sizeof(V8));
   }
-  for (; i < i1; ++i) pk[i - i0] = {x[i], y[i], ux[i], uy[i], a.at(i), R.at(i), 0.0, 0.0};
+  for (; i < i1; ++i)
+    pk[i - i0] = {x[i], y[i], ux[i - i0], uy[i - i0], a.at(i), R.at(i), 0.0, 0.0};
 }
 
 // Columns x, y, ux, uy, a, R of the packed rows pk[idx[0..7]], instead of 48 lane-by-lane loads.

@@ -37,6 +37,18 @@ struct alignas(32) PackedDisk {
   double x, y, R, unused;
 };
 
+// Where a per-particle pass reads the forces, torques and spine directions of particles
+// [b, e): fx[i - b] is particle i's (ForceField::rows).
+struct ForceRows {
+  const double *fx, *fy, *tau, *ux, *uy;
+};
+
+// A block's forces, torques and spine directions in its local numbering (forces_blocks.hpp):
+// one slot of compute_forces_one_sweep's in-flight scratch.
+struct BlockRows {
+  double *fx, *fy, *tau, *ux, *uy;
+};
+
 // Per-particle elastic force and torque (output of the pair loop), plus scratch.
 struct ForceField {
   Doubles fx, fy, tau; // elastic force (k_e/2R_s) and torque (k_e) on each particle
@@ -75,9 +87,36 @@ struct ForceField {
   std::vector<unsigned char> sweep_state;
   std::vector<std::int32_t> sweep_pending, sweep_order, sweep_alt, sweep_place;
   std::uint64_t sweep_generation = 0;
+  // compute_forces_one_sweep's in-flight scratch (when `ring`): the forces of a block, from its
+  // run to its finish, in one of ring_slots slots of block_particles (rods: also torques and
+  // spine directions), reused most recently freed first, so that they stay in cache and are
+  // never written to arrays of N; ring_slots is the most blocks in flight at once (computed
+  // per split). A pass then reads them through rows(), which `view` points at the run of
+  // particles being finished.
+  bool ring = true;
+  std::size_t ring_slots = 0, ring_block = 0; // slots made, of ring_block particles each
+  Doubles ring_fx, ring_fy, ring_tau, ring_ux, ring_uy;
+  std::vector<std::int32_t> ring_free, ring_of;
+  struct View {
+    bool on = false;
+    std::size_t i0 = 0, i1 = 0; // particles [i0, i1), at rows.fx[0 ..) etc.
+    ForceRows rows{};
+  } view;
   void resize(std::size_t n) {
     for (auto* v : {&fx, &fy, &tau, &ux, &uy}) v->assign(n, 0.0);
   }
+  // The forces, torques and spine directions of particles [b, e) for a per-particle pass: in
+  // the in-flight scratch during a one-sweep finish (which must then cover [b, e)), else the
+  // arrays of N.
+  ForceRows rows(std::size_t b, std::size_t e) const {
+    if (!view.on) return {fx.data() + b, fy.data() + b, tau.data() + b, ux.data() + b,
+                          uy.data() + b};
+    if (b < view.i0 || e > view.i1) rows_outside_view();
+    const std::size_t o = b - view.i0;
+    return {view.rows.fx + o, view.rows.fy + o, view.rows.tau + o, view.rows.ux + o,
+            view.rows.uy + o};
+  }
+  [[noreturn]] static void rows_outside_view();
 };
 
 // One contact of an evaluation (recorded on request, for analysis and tests).

@@ -108,6 +108,9 @@ public:
   // Whether step() may run both evaluations in one sweep (one thread, by blocks:
   // compute_forces_one_sweep; on by default). The same bits either way; off for comparisons.
   void set_one_sweep(bool on) { one_sweep_ = on; }
+  // Whether such a sweep keeps each block's forces in in-flight scratch (ForceField::ring) rather
+  // than in the arrays of N (on by default). The same bits either way; off for comparisons.
+  void set_force_ring(bool on) { f_.ring = on; }
   // Whether the per-particle passes read the particles' constants by type (species.hpp) when
   // the particles allow it (on by default). The same bits either way; off for comparisons.
   void set_species_tables(bool on);

@@ -88,3 +88,53 @@ TEST(OneSweep, BlowUpReportedAsByTwoEvaluations) {
         << report[0];
   }
 }
+
+// The one-sweep step with each block's forces in in-flight scratch (ForceField::ring: summed,
+// completed and read there, never written to the arrays of N) has the bits of the same sweep
+// through the arrays: disks, rods at alpha = 4 and 0.01, pure shear of rods and of disks (whose
+// velocities read the torques and spine directions, which stay in the arrays), blocks of 512
+// interleaved and the default ones. The scratch holds the blocks in flight only: at most one
+// slot per block, where the arrays hold both stages.
+TEST(OneSweep, ForcesInFlightScratchChangeNoBit) {
+  for (int variant : {0, 1, 2, 3, 4}) {
+    for (std::size_t block : {std::size_t{512}, kBlockParticles}) {
+      System s = variant == 4 ? testing_support::pure_sheared(9000, 0.0, 0.84)
+                              : testing_support::step_variant(variant, 1e-3);
+      if (block == 512) {
+        order_by_blocks(s.particles, s.nlist.list_range(s.particles), 256);
+        s.nlist.invalidate();
+      }
+      Particles p1 = s.particles, p2 = s.particles;
+      Box b1 = s.box, b2 = s.box;
+      NeighborList n1 = s.nlist, n2 = s.nlist;
+      Heun h1 = s.heun, h2 = s.heun;
+      h1.set_blocks(0, block);
+      h2.set_blocks(0, block);
+      h2.set_force_ring(false);
+      for (std::int64_t k = s.step; k < s.step + 200; ++k) {
+        h1.step(p1, b1, n1, k, nullptr);
+        h2.step(p2, b2, n2, k, nullptr);
+      }
+      const std::string what = std::to_string(variant) + ", block " + std::to_string(block);
+      EXPECT_GT(h1.sweeps(), 150u) << what;
+      const std::size_t B = h1.forces().split.blocks;
+      EXPECT_GT(h1.forces().ring_slots, 0u) << what;
+      EXPECT_LE(h1.forces().ring_slots, B) << what; // (a block's stages are never both in flight)
+      EXPECT_EQ(h2.forces().ring_slots, 0u) << what;
+      testing_support::expect_same_state(p1, b1, p2, b2, what);
+    }
+  }
+}
+
+// A pass that asks for particles outside the block being finished is a bug, not a silent read
+// of stale arrays.
+TEST(OneSweep, RowsOutsideTheBlockThrow) {
+  ForceField f;
+  f.resize(64);
+  double fx[16] = {}, fy[16] = {}, tau[16] = {}, ux[16] = {}, uy[16] = {};
+  EXPECT_EQ(f.rows(8, 16).fx, f.fx.data() + 8);
+  f.view = {true, 32, 48, {fx, fy, tau, ux, uy}};
+  EXPECT_EQ(f.rows(40, 48).uy, uy + 8);
+  EXPECT_THROW(f.rows(30, 40), std::logic_error);
+  EXPECT_THROW(f.rows(40, 49), std::logic_error);
+}
