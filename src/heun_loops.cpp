@@ -1,6 +1,7 @@
 // The per-particle loops of a Heun step (heun_loops.hpp).
 #include "heun_loops.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -115,6 +116,24 @@ std::size_t turn_angles(std::size_t n, double h, double w1, double w2, double* q
                         const unsigned char* done) {
   return done != nullptr ? turn_constant<true>(n, h, w1, w2, q, done)
                          : turn_constant<false>(n, h, w1, w2, q, nullptr);
+}
+
+SHEARJAM_MULTIVERSION std::size_t apply_turns(std::size_t n, const double* turns, std::size_t k,
+                                              double* __restrict q) {
+  // piece by piece (4 KB, in L1), every turn in order over the piece
+  constexpr std::size_t kPiece = 512;
+  constexpr double kMax = std::numeric_limits<double>::max();
+  std::size_t nonfinite = 0;
+  for (std::size_t c = 0; c < n; c += kPiece) {
+    double* __restrict r = q + c;
+    const std::size_t m = std::min(kPiece, n - c);
+    for (std::size_t j = 0; j < k; ++j) {
+      const double t = turns[j];
+      for (std::size_t i = 0; i < m; ++i) r[i] = r[i] + t;
+    }
+    for (std::size_t i = 0; i < m; ++i) nonfinite += !(std::abs(r[i]) <= kMax);
+  }
+  return nonfinite;
 }
 
 SHEARJAM_MULTIVERSION void predict_scaled(std::size_t n, double dt, double lambda,

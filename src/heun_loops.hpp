@@ -49,6 +49,11 @@ std::size_t correct_scaled(std::size_t n, double h, double lambda, double* q, co
 std::size_t turn_angles(std::size_t n, double h, double w1, double w2, double* q,
                         const unsigned char* done);
 
+// turn_angles(n, h, w1, w2, q, nullptr) for each of k steps in order, with turns[j] = h (w1 +
+// w2) of step j: q[i] = q[i] + turns[j], the same additions in the same order, the same bits
+// (Heun::flush_turns). Returns how many results are not finite.
+std::size_t apply_turns(std::size_t n, const double* turns, std::size_t k, double* q);
+
 // The predictor again from q0 (q = lambda (q0 + dt v)): the bits predict_scaled gave q, for a
 // state whose corrector must be taken back (Heun::one_sweep).
 void repredict_scaled(std::size_t n, double dt, double lambda, double* q, const double* q0,

@@ -34,6 +34,7 @@ Heun::Heun(double dt, const Flow& flow, const Particles& p)
   species_ = mob_.species;
   f_.species = mob_.species;
   if (disks_ && pure_rate_ == 0.0) turned_.assign(n, 0); // (Second::spin: one_sweep's marks)
+  if (disks_ && pure_rate_ == 0.0) pending_turns_.reserve(kMaxPendingTurns);
   for (auto* v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_}) v->assign(n, 0.0);
 }
 
@@ -252,7 +253,7 @@ void Heun::correct(Particles& p, const NeighborList& nl, const Second& s, double
     t.bad += correct_scaled(m, h, ly, p.y.data() + c, y0_.data() + c, vy1_.data() + c, v2y);
     if (!s.spin)
       t.bad += correct_scaled(m, h, 1.0, p.theta.data() + c, th0_.data() + c, w1_.data() + c, v2w);
-    else
+    else if (!defer_turns_) // (deferred: record_turn)
       t.bad += turn_angles(m, h, s.w1, w2, p.theta.data() + c,
                            any_turned_ ? turned_.data() + c : nullptr);
     t.out += count_outside(m, s.b1.Lx, s.b1.Ly, p.x.data() + c, p.y.data() + c);
@@ -292,12 +293,28 @@ void Heun::second_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n
     if (t.over > 0) over.fetch_add(t.over, std::memory_order_relaxed);
   });
   clear_turned(); // (after a stopped one-sweep step: every angle is turned now)
+  record_turn(p, s, w2, n);
   check_crossed(n);
   std::int64_t count = over.load();
   if (outside.load() > 0) // the (rare) particles that left the cell
     wrap_outside(p, box, nl, g1, counted, count);
   if (nonfinite > 0) throw_nonfinite(n);
   carry(nl, n, counted, count);
+}
+
+void Heun::record_turn(Particles& p, const Second& s, double w2, std::int64_t n) {
+  if (!s.spin || !defer_turns_) return;
+  if (pending_turns_.size() == kMaxPendingTurns) flush_turns(p);
+  pending_turns_.push_back(0.5 * dt_ * (s.w1 + w2)); // correct()'s h (w1 + w2): turn_angles
+  pending_step_ = n;
+}
+
+void Heun::flush_turns(Particles& p) {
+  if (pending_turns_.empty()) return;
+  const std::size_t bad =
+      apply_turns(p.size(), pending_turns_.data(), pending_turns_.size(), p.theta.data());
+  pending_turns_.clear();
+  if (bad > 0) throw_nonfinite(pending_step_);
 }
 
 void Heun::clear_turned() {
@@ -335,7 +352,7 @@ bool Heun::one_sweep(Particles& p, Box& box, NeighborList& nl, std::int64_t n, c
     repredict_scaled(e - b, dt_, s.ly, p.y.data() + b, y0_.data() + b, vy1_.data() + b);
     if (!s.spin) {
       repredict_scaled(e - b, dt_, 1.0, p.theta.data() + b, th0_.data() + b, w1_.data() + b);
-    } else {
+    } else if (!defer_turns_) { // (deferred: no angle was turned)
       std::fill(turned_.begin() + static_cast<std::ptrdiff_t>(b),
                 turned_.begin() + static_cast<std::ptrdiff_t>(e), 1);
       any_turned_ = true;
@@ -350,6 +367,7 @@ bool Heun::one_sweep(Particles& p, Box& box, NeighborList& nl, std::int64_t n, c
   box.Ly = s.b1.Ly;
   box.gamma = s.b1.gamma;
   nl.update_counted(p, box, s.g1, s.test, moved);
+  record_turn(p, s, w2, n);
   tot_ = tot2;
   check_crossed(n);
   if (tally.out > 0) wrap_outside(p, box, nl, s.g1, counted, tally.over);

@@ -192,6 +192,15 @@ RunResult run(const Config& c, const RunOptions& opt) {
   auto sample_due = [&] {
     return s.step > 0 && s.step == static_cast<std::int64_t>(samples.size() + 1) * every;
   };
+  // The first step after s.step at which the loop below acts: a frame or a sample due, a
+  // progress tick (and checkpoint test) at a multiple of 256, or the end.
+  auto next_event = [&] {
+    std::int64_t e = std::min(total, (s.step | 255) + 1);
+    if (traj_every > 0)
+      e = std::min(e, static_cast<std::int64_t>(traj.state().frames) * traj_every);
+    e = std::min(e, static_cast<std::int64_t>(samples.size() + 1) * every);
+    return std::max(e, s.step + 1);
+  };
   while (s.step < total) {
     if (opt.stop && *opt.stop) {
       checkpoint();
@@ -207,7 +216,9 @@ RunResult run(const Config& c, const RunOptions& opt) {
       if (sch.averaged(samples.size() - 1, samples.back().strain))
         angles.add(s.sampler.histogram());
     } else {
-      s.advance(nullptr);
+      // the unsampled steps up to the next frame, sample, progress tick (a multiple of 256) or
+      // the end in one call, which applies the disks' common turn once (the same bits)
+      s.advance_unsampled(next_event() - s.step, opt.stop);
     }
     if ((s.step & 255) == 0) {
       progress.update(sch.progress(s.step, s.strain()), total_progress, s.step - step0,

@@ -146,6 +146,29 @@ RunState System::state() const {
   return s;
 }
 
+std::int64_t System::advance_unsampled(std::int64_t k, const volatile std::sig_atomic_t* stop) {
+  // On the way out of a throwing step, the turns are applied all the same: the state is then
+  // lost, but what the caller prints or writes of it keeps its angles.
+  struct Flush {
+    System& s;
+    bool armed = true;
+    ~Flush() {
+      if (!armed) return;
+      try {
+        s.heun.defer_turns(s.particles, false);
+      } catch (...) { // (a non-finite angle while another error is on its way)
+      }
+    }
+  };
+  heun.defer_turns(particles, true);
+  Flush guard{*this};
+  std::int64_t done = 0;
+  for (; done < k && !(stop && *stop); ++done) advance(nullptr);
+  guard.armed = false;
+  heun.defer_turns(particles, false); // (throws BlowUp for a non-finite angle)
+  return done;
+}
+
 void System::advance_sampled(std::int64_t end, std::int64_t every, std::vector<Sample>& out,
                              const std::function<void(const System&)>& on_progress) {
   while (step < end) {

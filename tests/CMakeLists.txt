@@ -27,6 +27,7 @@ add_executable(shearjam_unit_tests
   unit/test_one_sweep.cpp
   unit/test_carry_count.cpp
   unit/test_species.cpp
+  unit/test_deferred_turns.cpp
   unit/test_list_count.cpp
   unit/test_reorder.cpp
   unit/test_pure_shear.cpp

@@ -111,6 +111,19 @@ public:
   // Whether such a sweep keeps each block's forces in in-flight scratch (ForceField::ring) rather
   // than in the arrays of N (on by default). The same bits either way; off for comparisons.
   void set_force_ring(bool on) { f_.ring = on; }
+  // Disks under shear (unsampled steps) all turn by the same h (w1 + w2) per step, and their
+  // angles enter no force. With deferred turns, such a step records its turn instead of
+  // applying it, and flush_turns applies the recorded turns to every angle in order: the same
+  // additions, the same bits, with one pass over the angles per flush instead of one per step
+  // (4% of a disk step at N = 262,144). Meanwhile p.theta lags: only a caller that reads no
+  // angle until it flushes may defer (System::advance_unsampled). Turning it off flushes. A
+  // non-finite angle (not possible from finite ones) is reported at the flush.
+  void defer_turns(Particles& p, bool on) {
+    defer_turns_ = on;
+    if (!on) flush_turns(p);
+  }
+  void flush_turns(Particles& p);
+  std::size_t turns_pending() const { return pending_turns_.size(); }
   // Whether the per-particle passes read the particles' constants by type (species.hpp) when
   // the particles allow it (on by default). The same bits either way; off for comparisons.
   void set_species_tables(bool on);
@@ -229,6 +242,13 @@ private:
   // some are marked; 1 B per disk, sized at construction for disks outside pure shear)
   std::vector<unsigned char> turned_;
   bool any_turned_ = false;
+  // defer_turns: the turns recorded since the last flush (at most kMaxPendingTurns: a step
+  // that would exceed it flushes first, so none allocates) and the step of the last one
+  static constexpr std::size_t kMaxPendingTurns = 256;
+  bool defer_turns_ = false;
+  std::vector<double> pending_turns_;
+  std::int64_t pending_step_ = 0;
+  void record_turn(Particles& p, const Second& s, double w2, std::int64_t n);
   Mobility mob_;
   Species species_; // mob_'s tables as built (set_species_tables turns their use off and on)
   ForceField f_;

@@ -1,5 +1,6 @@
 #pragma once
 // A sheared system built from a Config: particles, box, neighbour list, integrator.
+#include <csignal>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -56,6 +57,11 @@ struct System {
     heun.step(particles, box, nlist, step++, sample, &sampler);
     if (nlist.builds() / kReorderEvery != reorder_epoch_) reorder();
   }
+  // Advances up to k unsampled steps, fewer if *stop (when given) becomes nonzero, and returns
+  // how many: the same bits as that many advance(nullptr), with the disks' common turn applied
+  // once at the end (Heun::defer_turns; also when a step throws), so p.theta is current
+  // whenever the call is not running.
+  std::int64_t advance_unsampled(std::int64_t k, const volatile std::sig_atomic_t* stop = nullptr);
   // Samples the current configuration without advancing.
   void sample_now(Sample& out) { heun.sample_only(particles, box, nlist, step, out, &sampler); }
 
