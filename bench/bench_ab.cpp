@@ -4,8 +4,9 @@
 // falls on both alike. Prints the median and mean over rounds of time(A) / time(B) per chunk
 // (> 1: B is faster) and each side's median ns per particle-step. Pin it (taskset -c 1).
 //   shearjam_bench_ab A.gsd B.gsd N ALPHA PHI [ROUNDS (16)] [STEPS per chunk] [THREADS (1)]
-//                     [two-evaluations-A | fresh-count-A | arrays-A | no-ring-A]
-// Both step as shearjam run does (Heun::set_carry_count), unless:
+//                     [two-evaluations-A | fresh-count-A | arrays-A | no-ring-A |
+//                      turn-each-step-A]
+// Both step as shearjam run does (Heun::set_carry_count, System::advance_unsampled), unless:
 // two-evaluations-A: A's steps run their two evaluations one after the other, B's in one sweep
 // (Heun::set_one_sweep; one thread by blocks only), the same bits: pass the same state twice.
 // fresh-count-A: A's list test counts in a pass of its own at the start of every step, B's
@@ -14,6 +15,8 @@
 // (Heun::set_species_tables; the same bits: pass the same state twice).
 // no-ring-A: A's one-sweep steps keep the blocks' forces in the arrays of N, B's in in-flight
 // scratch (Heun::set_force_ring; the same bits: pass the same state twice).
+// turn-each-step-A: A advances step by step (System::advance), B as shearjam run does
+// (System::advance_unsampled: the disks' common turn once per call; the same bits).
 // STEPS defaults to 2e7 / N (about half a second of disks). Rate 1e-4, the rest the defaults
 // of shearjam run; 100 warm-up steps each.
 #include <algorithm>
@@ -33,7 +36,8 @@ using shearjam::bench::median;
 int main(int argc, char** argv) {
   if (argc < 6) {
     std::fprintf(stderr, "usage: shearjam_bench_ab A.gsd B.gsd N ALPHA PHI [ROUNDS] [STEPS] "
-                         "[THREADS] [two-evaluations-A | fresh-count-A | arrays-A | no-ring-A]\n");
+                         "[THREADS] [two-evaluations-A | fresh-count-A | arrays-A | no-ring-A | "
+                         "turn-each-step-A]\n");
     return 2;
   }
   const long N = std::atol(argv[3]);
@@ -43,10 +47,11 @@ int main(int argc, char** argv) {
   const int threads = argc > 8 ? std::atoi(argv[8]) : 1;
   const std::string mode = argc > 9 ? argv[9] : "";
   const bool two_a = mode == "two-evaluations-A", fresh_a = mode == "fresh-count-A",
-             arrays_a = mode == "arrays-A", no_ring_a = mode == "no-ring-A";
-  if (argc > 9 && !two_a && !fresh_a && !arrays_a && !no_ring_a) {
+             arrays_a = mode == "arrays-A", no_ring_a = mode == "no-ring-A",
+             each_a = mode == "turn-each-step-A";
+  if (argc > 9 && !two_a && !fresh_a && !arrays_a && !no_ring_a && !each_a) {
     std::fprintf(stderr, "bench_ab: the 9th argument must be two-evaluations-A, fresh-count-A, "
-                         "arrays-A or no-ring-A\n");
+                         "arrays-A, no-ring-A or turn-each-step-A\n");
     return 2;
   }
   if (N < 1 || rounds < 1 || steps < 1 || threads < 1) {
@@ -70,7 +75,10 @@ int main(int argc, char** argv) {
     for (int k = 0; k < 2; ++k) {
       const int v = r % 2 == 0 ? k : 1 - k; // ABBA
       const auto t0 = std::chrono::steady_clock::now();
-      for (long q = 0; q < steps; ++q) s[v]->advance(nullptr);
+      if (v == 0 && each_a)
+        for (long q = 0; q < steps; ++q) s[v]->advance(nullptr);
+      else
+        s[v]->advance_unsampled(steps); // as shearjam run steps
       t[v] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       ns[v].push_back(1e9 * t[v] / (static_cast<double>(steps) * static_cast<double>(N)));
     }

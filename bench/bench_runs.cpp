@@ -197,8 +197,8 @@ Result measure(const Config& c, int threads, int repeats, double min_seconds) {
     std::int64_t steps = 0;
     double dt = 0.0;
     do {
-      for (int k = 0; k < 16; ++k) s.advance(nullptr);
-      steps += 16;
+      s.advance_unsampled(64); // as shearjam run steps between its events (at most 256)
+      steps += 64;
       dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     } while (dt < min_seconds);
     rates.push_back(static_cast<double>(steps) / dt);

@@ -120,9 +120,10 @@ int main(int argc, char** argv) {
       const std::size_t v = r % 2 == 0 ? q : e.size() - 1 - q;
       Entry& x = e[v];
       const auto t0 = std::chrono::steady_clock::now();
-      for (long k = 0; k < x.steps; ++k) {
+      if (!x.pool) x.sys->advance_unsampled(x.steps); // as shearjam run steps
+      for (long k = 0; x.pool && k < x.steps; ++k) {
         x.sys->advance(nullptr);
-        if (x.pool) x.pool->stream(static_cast<std::size_t>(x.N), eps);
+        x.pool->stream(static_cast<std::size_t>(x.N), eps);
       }
       const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       ns[v] = 1e9 * t / (static_cast<double>(x.steps) * static_cast<double>(x.N));
