@@ -258,6 +258,10 @@ void finish_block(std::size_t q, std::size_t n, ForceField& f, const ChunkPass* 
       f.tau[static_cast<std::size_t>(s.slot_particle[k])] += f.ctau[k];
   }
   if (!then) return;
+  struct Off { // (the arrays of N again after the pass, also if it throws)
+    ForceField::View& v;
+    ~Off() { v.on = false; }
+  } off{f.view};
   std::size_t l = 0;
   for_block_runs(s, q, n, [&](std::size_t i0, std::size_t i1) {
     const ForceRows r =
@@ -268,7 +272,6 @@ void finish_block(std::size_t q, std::size_t n, ForceField& f, const ChunkPass* 
     (*then)(i0, i1);
     l += i1 - i0;
   });
-  f.view.on = false;
 }
 
 void prepare_blocks(const Particles& p, const NeighborList& nl, ForceField& f) {

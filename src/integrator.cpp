@@ -126,6 +126,7 @@ std::int64_t Heun::first_pass(Particles& p, const NeighborList& nl, const Second
 
 void Heun::begin(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample,
                  Sampler* sampler) {
+  flush_turns(p); // (its samples and its predictor read the angles)
   const double rate = first_setup(p, box, nl, n, sample);
   // (compression: the totals always, for the caller's pressure threshold)
   if (sample == nullptr && samples_) { // forces only, the velocities in the same threads

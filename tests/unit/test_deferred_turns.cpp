@@ -84,3 +84,20 @@ TEST(DeferredTurns, StopRequestEndsTheCall) {
   EXPECT_EQ(s.heun.turns_pending(), 0u);
   testing_support::expect_same_state(a.particles, a.box, s.particles, s.box, "stop");
 }
+
+// A sampled step while turns are pending (a caller of Heun::defer_turns that samples) applies
+// them first: the same bits as turning every step.
+TEST(DeferredTurns, SampledStepFlushesFirst) {
+  System s = testing_support::sheared(1024, 0.0, 0.84, 1e-3, 10);
+  System a = s;
+  s.heun.defer_turns(s.particles, true);
+  for (int k = 0; k < 5; ++k) s.advance(nullptr);
+  EXPECT_EQ(s.heun.turns_pending(), 5u);
+  Sample x, y;
+  s.advance(&x);
+  EXPECT_EQ(s.heun.turns_pending(), 0u);
+  s.heun.defer_turns(s.particles, false);
+  for (int k = 0; k < 5; ++k) a.advance(nullptr);
+  a.advance(&y);
+  testing_support::expect_same_state(a.particles, a.box, s.particles, s.box, "sampled");
+}

@@ -14,30 +14,52 @@
 
 using namespace shearjam;
 
-// Small blocks (512 particles: 18 blocks, each a strip half the box high, numbered as a large
-// system is, so that the sweep interleaves the two bands), and the default ones (two blocks).
+namespace {
+
+// Two copies of s's state and integrator stepped side by side, by blocks of `block` particles
+// (512: strips, two bands of 9 tiles of 256 per species, a block per tile, numbered as a large
+// system is, so that the sweep interleaves the two bands).
+struct Twins {
+  Particles p1, p2;
+  Box b1, b2;
+  NeighborList n1, n2;
+  Heun h1, h2;
+  void step(std::int64_t k) {
+    h1.step(p1, b1, n1, k, nullptr);
+    h2.step(p2, b2, n2, k, nullptr);
+  }
+};
+Twins twins(System& s, std::size_t block) {
+  if (block == 512) {
+    order_by_blocks(s.particles, s.nlist.list_range(s.particles), 256);
+    s.nlist.invalidate();
+  }
+  Twins t{s.particles, s.particles, s.box, s.box, s.nlist, s.nlist, s.heun, s.heun};
+  t.h1.set_blocks(0, block);
+  t.h2.set_blocks(0, block);
+  return t;
+}
+
+} // namespace
+
+// Small blocks (512 particles: 18 blocks, each a strip half the box high: twins), and the default
+// ones (two blocks).
 TEST(OneSweep, SameBitsAsTwoEvaluations) {
   int interleaved = 0; // steps whose sweep took the blocks out of turn (choose_order)
   for (int variant : {0, 1, 2, 3}) {
     for (std::size_t block : {std::size_t{512}, kBlockParticles}) {
       System s = testing_support::step_variant(variant, 1e-3);
       ASSERT_EQ(s.heun.threads(), 1);
-      if (block == 512) { // strips: two bands of 9 tiles of 256 per species, a block per tile
-        order_by_blocks(s.particles, s.nlist.list_range(s.particles), 256);
-        s.nlist.invalidate();
-      }
-      Particles p1 = s.particles, p2 = s.particles;
-      Box b1 = s.box, b2 = s.box;
-      NeighborList n1 = s.nlist, n2 = s.nlist;
-      Heun h1 = s.heun, h2 = s.heun;
-      h1.set_blocks(0, block);
-      h2.set_blocks(0, block);
+      Twins t = twins(s, block);
+      auto &p1 = t.p1, &p2 = t.p2;
+      auto &b1 = t.b1, &b2 = t.b2;
+      auto &n1 = t.n1, &n2 = t.n2;
+      auto &h1 = t.h1, &h2 = t.h2;
       h2.set_one_sweep(false);
       const std::uint64_t builds0 = n1.builds();
       int builds_differ = 0;
       for (std::int64_t k = s.step; k < s.step + 300; ++k) {
-        h1.step(p1, b1, n1, k, nullptr);
-        h2.step(p2, b2, n2, k, nullptr);
+        t.step(k);
         builds_differ += n1.builds() != n2.builds();
         const std::vector<std::int32_t>& order = h1.forces().sweep_order;
         interleaved += !std::is_sorted(order.begin(), order.end());
@@ -100,28 +122,17 @@ TEST(OneSweep, ForcesInFlightScratchChangeNoBit) {
     for (std::size_t block : {std::size_t{512}, kBlockParticles}) {
       System s = variant == 4 ? testing_support::pure_sheared(9000, 0.0, 0.84)
                               : testing_support::step_variant(variant, 1e-3);
-      if (block == 512) {
-        order_by_blocks(s.particles, s.nlist.list_range(s.particles), 256);
-        s.nlist.invalidate();
-      }
-      Particles p1 = s.particles, p2 = s.particles;
-      Box b1 = s.box, b2 = s.box;
-      NeighborList n1 = s.nlist, n2 = s.nlist;
-      Heun h1 = s.heun, h2 = s.heun;
-      h1.set_blocks(0, block);
-      h2.set_blocks(0, block);
-      h2.set_force_ring(false);
-      for (std::int64_t k = s.step; k < s.step + 200; ++k) {
-        h1.step(p1, b1, n1, k, nullptr);
-        h2.step(p2, b2, n2, k, nullptr);
-      }
+      Twins t = twins(s, block);
+      const Heun &h1 = t.h1, &h2 = t.h2;
+      t.h2.set_force_ring(false);
+      for (std::int64_t k = s.step; k < s.step + 200; ++k) t.step(k);
       const std::string what = std::to_string(variant) + ", block " + std::to_string(block);
       EXPECT_GT(h1.sweeps(), 150u) << what;
       const std::size_t B = h1.forces().split.blocks;
       EXPECT_GT(h1.forces().ring_slots, 0u) << what;
       EXPECT_LE(h1.forces().ring_slots, B) << what; // (a block's stages are never both in flight)
       EXPECT_EQ(h2.forces().ring_slots, 0u) << what;
-      testing_support::expect_same_state(p1, b1, p2, b2, what);
+      testing_support::expect_same_state(t.p1, t.b1, t.p2, t.b2, what);
     }
   }
 }
