@@ -90,9 +90,9 @@ struct ForceField {
   // compute_forces_one_sweep's in-flight scratch (when `ring`): the forces of a block, from its
   // run to its finish, in one of ring_slots slots of block_particles (rods: also torques and
   // spine directions), reused most recently freed first, so that they stay in cache and are
-  // never written to arrays of N; ring_slots is the most blocks in flight at once (computed
-  // per split). A pass then reads them through rows(), which `view` points at the run of
-  // particles being finished.
+  // never written to arrays of N; ring_slots is the most blocks in flight at once (the slots
+  // are made as the first sweep of a split needs them: Sweep::take). A pass then reads them
+  // through rows(), which `view` points at the run of particles being finished.
   bool ring = true;
   std::size_t ring_slots = 0, ring_block = 0; // slots made, of ring_block particles each
   Doubles ring_fx, ring_fy, ring_tau, ring_ux, ring_uy;
