@@ -13,13 +13,13 @@
 
 namespace shearjam {
 
-double NeighborList::list_range(const Particles& p) const {
+double NeighborList::range_with(const Particles& p, double skin) const {
   double amax = 0.0, rmax = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
     amax = std::max(amax, p.a[i]);
     rmax = std::max(rmax, p.R[i]);
   }
-  return 2.0 * amax + 2.0 * rmax + skin_;
+  return 2.0 * amax + 2.0 * rmax + skin;
 }
 
 namespace {
@@ -69,6 +69,71 @@ SHEARJAM_MULTIVERSION std::int64_t count_over_disks(std::size_t b, std::size_t e
   return over;
 }
 
+// Both levels' counts in one pass (two levels): kCandidateUnit x candidates' + active count.
+// Each is count_over's (count_over_disks') expression against its own reference state.
+template <bool Typed>
+SHEARJAM_MULTIVERSION std::int64_t count_over_both(std::size_t b, std::size_t e,
+                                                   const NeighborList::MoveTest& t,
+                                                   const Particles& p, const double* __restrict xr,
+                                                   const double* __restrict yr,
+                                                   const double* __restrict thr,
+                                                   const double* __restrict xa,
+                                                   const double* __restrict ya,
+                                                   const double* __restrict tha) {
+  const double lx = t.lx, ly = t.ly, dg = t.dg, thresh = t.thresh, adg = std::abs(dg);
+  const double alx = t.a_lx, aly = t.a_ly, adg_ = t.a_dg, athresh = t.a_thresh,
+               aadg = std::abs(adg_);
+  const double *__restrict x = p.x.data(), *__restrict y = p.y.data(),
+               *__restrict th = p.theta.data(), *__restrict pa = p.a.data();
+  const ByType<Typed> a(p.type.data(), t.a_of);
+  std::int64_t over = 0, over_a = 0;
+  for (std::size_t i = b; i < e; ++i) {
+    const double ai = a(pa, i);
+    const double dx = x[i] - lx * xr[i] - dg * yr[i];
+    const double dy = y[i] - ly * yr[i];
+    const double eps = std::sqrt(dx * dx + dy * dy) + ai * (std::abs(th[i] - thr[i]) + adg);
+    over += !(eps < thresh);
+    const double ex = x[i] - alx * xa[i] - adg_ * ya[i];
+    const double ey = y[i] - aly * ya[i];
+    const double eps_a = std::sqrt(ex * ex + ey * ey) + ai * (std::abs(th[i] - tha[i]) + aadg);
+    over_a += !(eps_a < athresh);
+  }
+  return over * NeighborList::kCandidateUnit + over_a;
+}
+
+SHEARJAM_MULTIVERSION std::int64_t
+count_over_disks_both(std::size_t b, std::size_t e, const NeighborList::MoveTest& t,
+                      const Particles& p, const double* __restrict xr,
+                      const double* __restrict yr, const double* __restrict xa,
+                      const double* __restrict ya) {
+  const double lx = t.lx, ly = t.ly, dg = t.dg, sq = t.sq_bound;
+  const double alx = t.a_lx, aly = t.a_ly, adg = t.a_dg, asq = t.a_sq_bound;
+  const double *__restrict x = p.x.data(), *__restrict y = p.y.data();
+  std::int64_t over = 0, over_a = 0;
+  for (std::size_t i = b; i < e; ++i) {
+    const double dx = x[i] - lx * xr[i] - dg * yr[i];
+    const double dy = y[i] - ly * yr[i];
+    over += !(dx * dx + dy * dy < sq);
+    const double ex = x[i] - alx * xa[i] - adg * ya[i];
+    const double ey = y[i] - aly * ya[i];
+    over_a += !(ex * ex + ey * ey < asq);
+  }
+  return over * NeighborList::kCandidateUnit + over_a;
+}
+
+// The listing criterion: the spines of i and j closer than R_i + R_j + skin (a cheap test on
+// the centres first). ux, uy: the particles' spine directions.
+bool within(const Particles& p, const Box& box, const double* ux, const double* uy,
+            std::size_t i, std::size_t j, double skin) {
+  double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
+  box.minimum_image(dx, dy);
+  const double reach = p.a[i] + p.a[j] + p.R[i] + p.R[j] + skin;
+  if (dx * dx + dy * dy >= reach * reach) return false;
+  const double cut = p.R[i] + p.R[j] + skin;
+  const SpineGeometry g = spine_distance({dx, dy}, {ux[i], uy[i]}, p.a[i], {ux[j], uy[j]}, p.a[j]);
+  return g.r2 < cut * cut;
+}
+
 } // namespace
 
 double sqrt_bound(double t) {
@@ -82,32 +147,54 @@ double sqrt_bound(double t) {
   return q;
 }
 
-NeighborList::MoveTest NeighborList::sheared_test(double gamma_total) const {
-  const double dg = gamma_total - gamma_ref_;
-  // Valid when 2 max_i eps_i + |dgamma| (dmax + skin) < skin, i.e. every eps_i below the
-  // threshold.
-  const double thresh = 0.5 * (skin_ - std::abs(dg) * (dmax_ + skin_));
-  return {thresh > 0.0, 1.0, 1.0, dg, thresh, sqrt_bound(thresh)};
-}
-
-NeighborList::MoveTest NeighborList::scaled_test(const Particles& p, const Box& box) const {
-  const double lx = box.Lx / Lx_ref_, ly = box.Ly / Ly_ref_;
-  const double shrink =
-      lx == ly ? std::max(0.0, 1.0 - lx) : std::max(std::abs(lx - 1.0), std::abs(ly - 1.0));
-  if (!(range_ > 0.0)) range_ = list_range(p); // constant for the particles: once per build
-  // Valid when shrink range / lambda_min + 2 max_i eps_i < skin, i.e. every eps_i below:
-  const double thresh = 0.5 * (skin_ - shrink * range_ / std::min(lx, ly));
-  return {thresh > 0.0, lx, ly, 0.0, thresh, sqrt_bound(thresh)};
+void NeighborList::level_test(const Particles& p, const Box& box, double gamma_total,
+                              const Level& l, bool& ok, double& lx, double& ly, double& dg,
+                              double& thresh, double& sq_bound) const {
+  if (box.Lx == l.Lx_ref && box.Ly == l.Ly_ref) {
+    lx = ly = 1.0;
+    dg = gamma_total - l.gamma_ref;
+    // Valid when 2 max_i eps_i + |dgamma| (dmax + skin) < skin, i.e. every eps_i below the
+    // threshold.
+    thresh = 0.5 * (l.skin - std::abs(dg) * (dmax_ + l.skin));
+  } else {
+    lx = box.Lx / l.Lx_ref, ly = box.Ly / l.Ly_ref, dg = 0.0;
+    const double shrink =
+        lx == ly ? std::max(0.0, 1.0 - lx) : std::max(std::abs(lx - 1.0), std::abs(ly - 1.0));
+    // constant for the particles: once per build
+    if (!(*l.range > 0.0)) *l.range = range_with(p, l.skin);
+    // Valid when shrink range / lambda_min + 2 max_i eps_i < skin, i.e. every eps_i below:
+    thresh = 0.5 * (l.skin - shrink * *l.range / std::min(lx, ly));
+  }
+  ok = thresh > 0.0;
+  sq_bound = sqrt_bound(thresh);
 }
 
 NeighborList::MoveTest NeighborList::move_test(const Particles& p, const Box& box,
                                                double gamma_total) const {
-  if (!built_) return {false, 1.0, 1.0, 0.0, 0.0}; // nothing to count against: rebuild
-  return box.Lx == Lx_ref_ && box.Ly == Ly_ref_ ? sheared_test(gamma_total) : scaled_test(p, box);
+  MoveTest t{false, 1.0, 1.0, 0.0, 0.0};
+  if (!built_) return t; // nothing to count against: rebuild
+  level_test(p, box, gamma_total, {skin_, gamma_ref_, Lx_ref_, Ly_ref_, &range_}, t.ok, t.lx,
+             t.ly, t.dg, t.thresh, t.sq_bound);
+  if (!two_level()) return t;
+  bool a_ok = false;
+  level_test(p, box, gamma_total, {margin_, gamma_a_, Lx_a_, Ly_a_, &range_a_}, a_ok, t.a_lx,
+             t.a_ly, t.a_dg, t.a_thresh, t.a_sq_bound);
+  t.active = true;
+  // mirrored candidates: no active state to count against, so the count fails and filters
+  if (!filtered_) t.a_thresh = t.a_sq_bound = 0.0;
+  return t;
 }
 
 std::int64_t NeighborList::count_moved(const MoveTest& t, const Particles& p, std::size_t b,
                                        std::size_t e) const {
+  if (t.active) {
+    if (t.disks)
+      return count_over_disks_both(b, e, t, p, xr_.data(), yr_.data(), xa_.data(), ya_.data());
+    return t.species ? count_over_both<true>(b, e, t, p, xr_.data(), yr_.data(), thr_.data(),
+                                             xa_.data(), ya_.data(), tha_.data())
+                     : count_over_both<false>(b, e, t, p, xr_.data(), yr_.data(), thr_.data(),
+                                              xa_.data(), ya_.data(), tha_.data());
+  }
   // disks: a_i (...) = 0 exactly for finite angles, so the same count without reading them
   if (t.disks)
     return count_over_disks(b, e, t.lx, t.ly, t.dg, t.sq_bound, p, xr_.data(), yr_.data());
@@ -117,10 +204,28 @@ std::int64_t NeighborList::count_moved(const MoveTest& t, const Particles& p, st
                                       yr_.data(), thr_.data());
 }
 
-bool NeighborList::passes(const MoveTest& t, const Particles& p) const {
-  return t.ok && count_chunks(p.size(), threads_, [&](std::size_t b, std::size_t e) {
-                   return count_moved(t, p, b, e);
-                 }) == 0;
+bool NeighborList::update(const Particles& p, const Box& box, double gamma_total, bool disks) {
+  MoveTest t = move_test(p, box, gamma_total);
+  t.disks = disks;
+  const std::int64_t moved =
+      built_ && t.ok ? count_chunks(p.size(), threads_,
+                                    [&](std::size_t b, std::size_t e) {
+                                      return count_moved(t, p, b, e);
+                                    })
+                     : 0;
+  return update_counted(p, box, gamma_total, t, moved);
+}
+
+bool NeighborList::update_counted(const Particles& p, const Box& box, double gamma_total,
+                                  const MoveTest& t, std::int64_t moved) {
+  // two levels: moved = kCandidateUnit x candidates' count + active count, each >= 0
+  const std::int64_t candidates = t.active ? moved / kCandidateUnit : moved;
+  if (!built_ || !t.ok || candidates != 0) {
+    build(p, box, gamma_total);
+    return true;
+  }
+  if (t.active && moved % kCandidateUnit != 0) refilter(p, box, gamma_total);
+  return false;
 }
 
 void NeighborList::on_wrap(std::size_t i, double ny, double nx, const Box& box,
@@ -131,19 +236,77 @@ void NeighborList::on_wrap(std::size_t i, double ny, double nx, const Box& box,
   const double dg = gamma_total - gamma_ref_, Lx = Lx_ref_, Ly = Ly_ref_;
   yr_[i] -= ny * Ly;
   xr_[i] += -ny * box.gamma * Ly - nx * Lx + dg * ny * Ly;
+  if (!filtered_) return;
+  const double dga = gamma_total - gamma_a_;
+  ya_[i] -= ny * Ly_a_;
+  xa_[i] += -ny * box.gamma * Ly_a_ - nx * Lx_a_ + dga * ny * Ly_a_;
 }
 
 void NeighborList::fill_first() {
-  const std::size_t n = start_.empty() ? 0 : start_.size() - 1, np = nbr_.size();
+  const std::vector<std::int32_t>& st = start();
+  const std::size_t n = st.empty() ? 0 : st.size() - 1, np = pairs();
   first_.resize(np);
   for (std::size_t i = 0; i < n; ++i)
-    std::fill(first_.begin() + start_[i], first_.begin() + start_[i + 1],
-              static_cast<std::int32_t>(i));
+    std::fill(first_.begin() + st[i], first_.begin() + st[i + 1], static_cast<std::int32_t>(i));
   static std::atomic<std::uint64_t> next{0};
   generation_ = ++next;
 }
 
 void NeighborList::build(const Particles& p, const Box& box, double gamma_total) {
+  build_candidates(p, box, gamma_total);
+  if (two_level())
+    filter(p, box, gamma_total, false);
+  else
+    fill_first();
+}
+
+void NeighborList::refilter(const Particles& p, const Box& box, double gamma_total) {
+  ++refilters_;
+  filter(p, box, gamma_total, true);
+}
+
+void NeighborList::filter(const Particles& p, const Box& box, double gamma_total,
+                          bool turn_directions) {
+  const std::size_t n = p.size();
+  filtered_ = true;
+  gamma_a_ = gamma_total;
+  Lx_a_ = box.Lx;
+  Ly_a_ = box.Ly;
+  range_a_ = -1.0;
+  xa_ = p.x;
+  ya_ = p.y;
+  tha_ = p.theta;
+  if (turn_directions) { // (at a build: the directions it just took)
+    ux_.resize(n);
+    uy_.resize(n);
+    sin_cos_array(p.theta.data(), uy_.data(), ux_.data(), n);
+  }
+  start_a_.assign(n + 1, 0);
+  nbr_a_.clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::int32_t k = start_[i]; k < start_[i + 1]; ++k) {
+      const auto j = static_cast<std::size_t>(nbr_[static_cast<std::size_t>(k)]);
+      if (within(p, box, ux_.data(), uy_.data(), i, j, margin_))
+        nbr_a_.push_back(static_cast<std::int32_t>(j));
+    }
+    start_a_[i + 1] = static_cast<std::int32_t>(nbr_a_.size());
+  }
+  fill_first();
+}
+
+void NeighborList::mirror_candidates() {
+  filtered_ = false;
+  if (two_level()) {
+    start_a_ = start_;
+    nbr_a_ = nbr_;
+    xa_ = xr_; // (counted against, never passing: move_test)
+    ya_ = yr_;
+    tha_ = thr_;
+  }
+  fill_first();
+}
+
+void NeighborList::build_candidates(const Particles& p, const Box& box, double gamma_total) {
   const std::size_t n = p.size();
   built_ = true;
   ++builds_;
@@ -165,14 +328,7 @@ void NeighborList::build(const Particles& p, const Box& box, double gamma_total)
   nbr_.clear();
 
   auto consider = [&](std::size_t i, std::size_t j) {
-    double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
-    box.minimum_image(dx, dy);
-    const double reach = p.a[i] + p.a[j] + p.R[i] + p.R[j] + skin_;
-    if (dx * dx + dy * dy >= reach * reach) return false;
-    const double cut = p.R[i] + p.R[j] + skin_;
-    const SpineGeometry g =
-        spine_distance({dx, dy}, {ux_[i], uy_[i]}, p.a[i], {ux_[j], uy_[j]}, p.a[j]);
-    return g.r2 < cut * cut;
+    return within(p, box, ux_.data(), uy_.data(), i, j, skin_);
   };
 
   // Cells in sheared coordinates (sx = x - gamma y): a pair within rc has |dsy| <= rc and
@@ -189,7 +345,6 @@ void NeighborList::build(const Particles& p, const Box& box, double gamma_total)
         if (consider(i, j)) nbr_.push_back(static_cast<std::int32_t>(j));
       start_[i + 1] = static_cast<std::int32_t>(nbr_.size());
     }
-    fill_first();
     return;
   }
   const int reach_y = ncy < 3 ? 0 : 1, reach_x = ncx < 3 ? 0 : 1;
@@ -225,7 +380,6 @@ void NeighborList::build(const Particles& p, const Box& box, double gamma_total)
     std::sort(nbr_.begin() + static_cast<std::ptrdiff_t>(first), nbr_.end());
     start_[i + 1] = static_cast<std::int32_t>(nbr_.size());
   }
-  fill_first();
 }
 
 } // namespace shearjam

@@ -96,7 +96,7 @@ System::System(const Config& c, double skin)
     : config(c),
       particles(make_bidisperse(static_cast<std::size_t>(c.system.N), c.system.alpha,
                                 c.system.radius_ratio)),
-      nlist(skin > 0 ? skin : default_skin(c.system.alpha)),
+      nlist(skin > 0 ? skin : default_skin(c.system.alpha), default_margin(c.system.alpha)),
       heun(c.integrator.dt, flow_of(c), particles), sampler(c.system.alpha) {
   box.set_square(box_length_for(particles, c.system.phi));
   box.gamma = 0.0;
@@ -111,7 +111,7 @@ System::System(const Config& c, double skin)
 }
 
 System::System(const Config& c, const RunState& s, double skin)
-    : config(c), particles(s.particles), nlist(skin > 0 ? skin : default_skin(c.system.alpha)),
+    : config(c), particles(s.particles), nlist(skin > 0 ? skin : default_skin(c.system.alpha), default_margin(c.system.alpha)),
       heun(c.integrator.dt, flow_of(c), particles), sampler(c.system.alpha), step(s.step) {
   if (particles.size() != static_cast<std::size_t>(c.system.N))
     throw CheckpointError("checkpoint: particle count differs from system.N");

@@ -16,6 +16,17 @@
 // brings two spines closer: the spine distance is a distance to a convex set holding 0) and
 // max(|lambda_x - 1|, |lambda_y - 1|) otherwise; a pair that can touch now had
 // |D_ref| <= range / lambda_min, and the spines turned by a_i |dtheta_i|.
+//
+// Two levels (margin > 0): the pairs above, the candidates, and among them the active pairs,
+// those whose distance was below d_ij + margin when they were last filtered from the
+// candidates. The forces read the active pairs only (start, nbr, first, pairs). The same
+// argument with margin for skin and the displacements since the filtering keeps every
+// candidate that is not active out of contact, so both tests are counted at every evaluation;
+// a failed candidate test rebuilds both levels (at the same steps as one level would: the
+// pair order, and so every sum, is that of the candidates), a failed active test filters
+// again (O(pairs), no cells). A pair out of contact adds exact zeros to every sum (a sum that
+// starts at +0 never becomes -0, and x + (+-0) = x), so the forces, the stress and the
+// contacts have the same bits with either level: the margin changes the speed alone.
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -31,8 +42,9 @@ double sqrt_bound(double t);
 
 class NeighborList {
 public:
-  // skin > 0, units of 2R_s.
-  explicit NeighborList(double skin = 0.4) : skin_(skin) {}
+  // skin > 0, units of 2R_s; margin: the active level's, 0 (one level) or in (0, skin).
+  explicit NeighborList(double skin = 0.4, double margin = 0.0)
+      : skin_(skin), margin_(margin > 0.0 && margin < skin ? margin : 0.0) {}
 
   // Rebuilds the list for the current state (O(N) with cells; a side too short for 3 cells is
   // one row of cells; O(N^2) only for boxes too small for 3 cells along either side). The box must
@@ -46,13 +58,8 @@ public:
   // Ensures validity, rebuilding if needed; returns true if it rebuilt. disks: the caller
   // knows every particle is a disk, so the count reads no angle (MoveTest::disks below; the same
   // decision).
-  bool update(const Particles& p, const Box& box, double gamma_total, bool disks = false) {
-    MoveTest t = move_test(p, box, gamma_total);
-    t.disks = disks;
-    if (built_ && passes(t, p)) return false;
-    build(p, box, gamma_total);
-    return true;
-  }
+  // (Two levels: a failed active test alone filters again and returns false.)
+  bool update(const Particles& p, const Box& box, double gamma_total, bool disks = false);
 
   // update() in two halves, so that a caller can count inside a pass of its own (Heun's
   // predictor) instead of in a loop of the list's: move_test gives the test update() applies
@@ -70,6 +77,10 @@ public:
     // the smallest d^2 >= 0 with sqrt(d^2) >= thresh (sqrt_bound): the disks' count compares
     // d^2 with it, without a square root, and decides exactly as sqrt(d^2) < thresh would
     double sq_bound = 0.0;
+    // two levels: the active pairs' test (the same fields against the state of the last
+    // filtering); the count is then kCandidateUnit x (candidates' count) + active count
+    bool active = false;
+    double a_lx = 1.0, a_ly = 1.0, a_dg = 0.0, a_thresh = 0.0, a_sq_bound = 0.0;
     bool disks = false;
     // with species: the spine half-lengths by Particles::type (Species::a), read instead of
     // p.a (the same values, so the same count)
@@ -81,18 +92,25 @@ public:
   std::int64_t count_moved(const MoveTest& t, const Particles& p, std::size_t b,
                            std::size_t e) const;
   bool update_counted(const Particles& p, const Box& box, double gamma_total, const MoveTest& t,
-                      std::int64_t moved) {
-    if (built_ && t.ok && moved == 0) return false;
-    build(p, box, gamma_total);
-    return true;
-  }
+                      std::int64_t moved);
 
-  // CSR half list: neighbours of i are nbr()[start()[i] .. start()[i+1]), all j > i.
-  const std::vector<std::int32_t>& start() const { return start_; }
-  const std::vector<std::int32_t>& nbr() const { return nbr_; }
+  // Two levels: count_moved's unit of the candidates' count (the active count below it: fewer
+  // than 2^32 particles). Sums and differences of counts keep both parts.
+  static constexpr std::int64_t kCandidateUnit = std::int64_t{1} << 32;
+
+  // CSR half list of the pairs the forces read (two levels: the active ones): neighbours of i
+  // are nbr()[start()[i] .. start()[i+1]), all j > i, in increasing order.
+  const std::vector<std::int32_t>& start() const { return two_level() ? start_a_ : start_; }
+  const std::vector<std::int32_t>& nbr() const { return two_level() ? nbr_a_ : nbr_; }
   // The same pairs as a flat list: pair k is (first()[k], nbr()[k]), in the CSR order.
   const std::vector<std::int32_t>& first() const { return first_; }
-  std::size_t pairs() const { return nbr_.size(); }
+  std::size_t pairs() const { return nbr().size(); }
+  // The candidates (one level: the same pairs).
+  std::size_t candidate_pairs() const { return nbr_.size(); }
+  bool two_level() const { return margin_ > 0.0; }
+  double margin() const { return margin_; }
+  // Filterings of the active pairs since construction, rebuilds excluded (not checkpointed).
+  std::uint64_t refilters() const { return refilters_; }
   // Identifies the list's current contents, unique in the process (a new value at every build
   // and restore; a copy keeps it): what derived views of the list (block_split.hpp) key on.
   std::uint64_t generation() const { return generation_; }
@@ -100,8 +118,9 @@ public:
   double skin() const { return skin_; }
   // Threads for update() and build() (the list and every decision are the same for any count).
   void set_threads(int t) { threads_ = t < 1 ? 1 : t; }
-  // Largest centre-centre distance at which two particles can be listed.
-  double list_range(const Particles& p) const;
+  // Largest centre-centre distance at which two particles can be listed (two levels: be
+  // candidates).
+  double list_range(const Particles& p) const { return range_with(p, skin_); }
   void invalidate() { built_ = false; }
 
   // Everything that decides future rebuilds and the pair order, for exact checkpoints.
@@ -116,7 +135,8 @@ public:
   State state() const {
     return {built_, builds_, gamma_ref_, dmax_, xr_, yr_, thr_, start_, nbr_, Lx_ref_, Ly_ref_};
   }
-  // Restores a saved state; the particle count must match the arrays.
+  // Restores a saved state (the candidates; the active pairs are filtered again at the next
+  // test, which no bit depends on); the particle count must match the arrays.
   void restore(State s) {
     built_ = s.built;
     builds_ = s.builds;
@@ -130,15 +150,29 @@ public:
     Lx_ref_ = s.Lx_ref;
     Ly_ref_ = s.Ly_ref;
     range_ = -1.0;
-    fill_first();
+    mirror_candidates();
   }
 
 private:
-  MoveTest sheared_test(double gamma_total) const;
-  MoveTest scaled_test(const Particles& p, const Box& box) const;
-  bool passes(const MoveTest& t, const Particles& p) const; // t.ok and no particle over it
+  // One level's test: the skin, the strain and box sides at its build, its range (cached).
+  struct Level {
+    double skin, gamma_ref, Lx_ref, Ly_ref;
+    double* range;
+  };
+  double range_with(const Particles& p, double skin) const;
+  void level_test(const Particles& p, const Box& box, double gamma_total, const Level& l,
+                  bool& ok, double& lx, double& ly, double& dg, double& thresh,
+                  double& sq_bound) const;
 
-  void fill_first(); // first_ from start_ and nbr_; a new generation_
+  void fill_first(); // first_ from start() and nbr(); a new generation_
+  void build_candidates(const Particles& p, const Box& box, double gamma_total);
+  // The active pairs: the candidates within d_ij + margin now, and the state they were taken at
+  // (refilter: counted in refilters(); filter: turn_directions = false reuses the build's).
+  void refilter(const Particles& p, const Box& box, double gamma_total);
+  void filter(const Particles& p, const Box& box, double gamma_total, bool turn_directions);
+  // Until the next filtering, the active pairs are all the candidates (valid with any
+  // displacement) and their test always fails.
+  void mirror_candidates();
 
   double skin_;
   int threads_ = 1;
@@ -150,8 +184,16 @@ private:
   double dmax_ = 0.0;                  // largest R_i + R_j
   Doubles xr_, yr_, thr_;  // reference state at build
   std::vector<std::int32_t> start_, nbr_;
-  std::vector<std::int32_t> first_; // derived from start_ (not checkpointed)
+  std::vector<std::int32_t> first_; // derived from start() (not checkpointed)
   std::uint64_t generation_ = 0;    // derived (not checkpointed)
+  // the active level (two levels only; not checkpointed: no bit depends on it)
+  double margin_;
+  bool filtered_ = false; // false: the active pairs mirror the candidates
+  std::uint64_t refilters_ = 0;
+  double gamma_a_ = 0.0, Lx_a_ = 0.0, Ly_a_ = 0.0;
+  mutable double range_a_ = -1.0;
+  Doubles xa_, ya_, tha_;
+  std::vector<std::int32_t> start_a_, nbr_a_;
   // cell-list scratch (kept to avoid allocation on rebuild)
   std::vector<std::int32_t> cell_head_, cell_next_, cell_of_;
   std::vector<double> ux_, uy_;

@@ -22,6 +22,10 @@ namespace shearjam {
 // add exact zeros, in the same order), so it only trades list length against rebuilds.
 inline double default_skin(double alpha) { return alpha > 0.0 ? 0.3 : 0.2; }
 inline constexpr double kAutoSkin = -1.0; // System: use default_skin(alpha)
+// The margin of the list's active level (NeighborList, two levels): the forces read only the
+// listed pairs within d_ij + margin at their last filtering. Speed alone, as the skin: no bit
+// depends on it (docs/performance.md, session 24).
+inline double default_margin(double alpha) { return alpha > 0.0 ? 0.01 : 0.01; }
 
 // The state of one run: particles, box, neighbour list, integrator, step counter.
 struct System {

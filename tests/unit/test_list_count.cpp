@@ -72,19 +72,28 @@ TEST(ListCount, DisksCountAsTheSquareRootDoes) {
     ASSERT_TRUE(t.ok);
     t.disks = true;
     const NeighborList::State ref = s.nlist.state();
-    std::int64_t total = 0;
+    // two levels (System's list): the active pairs were filtered at the build, from the same
+    // positions, so their count is the same formula with the margin's threshold
+    ASSERT_TRUE(t.active);
+    std::int64_t total = 0, total_a = 0;
     for (std::size_t b = 0; b < p.size(); b += 100) {
       const std::size_t e = std::min(p.size(), b + 100);
-      std::int64_t expect = 0;
+      std::int64_t expect = 0, expect_a = 0;
       for (std::size_t i = b; i < e; ++i) {
         const double dx = p.x[i] - t.lx * ref.xr[i] - t.dg * ref.yr[i];
         const double dy = p.y[i] - t.ly * ref.yr[i];
         expect += !(std::sqrt(dx * dx + dy * dy) < t.thresh);
+        const double ex = p.x[i] - t.a_lx * ref.xr[i] - t.a_dg * ref.yr[i];
+        const double ey = p.y[i] - t.a_ly * ref.yr[i];
+        expect_a += !(std::sqrt(ex * ex + ey * ey) < t.a_thresh);
       }
-      EXPECT_EQ(s.nlist.count_moved(t, p, b, e), expect) << b;
+      EXPECT_EQ(s.nlist.count_moved(t, p, b, e), expect * NeighborList::kCandidateUnit + expect_a)
+          << b;
       total += expect;
+      total_a += expect_a;
     }
     EXPECT_GT(total, 50) << scaled;
     EXPECT_LT(total, static_cast<std::int64_t>(p.size()) - 50) << scaled;
+    EXPECT_GT(total_a, total) << scaled; // the margin's threshold is lower
   }
 }

@@ -142,8 +142,9 @@ TEST(Species, ListCountByTypeIsTheArraysCount) {
     const std::size_t e = std::min(p.size(), b + 100);
     const std::int64_t c = s.nlist.count_moved(arrays, p, b, e);
     EXPECT_EQ(s.nlist.count_moved(typed, p, b, e), c) << b;
-    total += c;
+    total += c / NeighborList::kCandidateUnit; // (System's list has two levels)
   }
+  ASSERT_TRUE(arrays.active);
   // neither none nor all: the threshold falls inside the spread
   EXPECT_GT(total, 50);
   EXPECT_LT(total, static_cast<std::int64_t>(p.size()) - 50);

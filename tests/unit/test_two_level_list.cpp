@@ -1,0 +1,177 @@
+// The neighbour list's two levels (NeighborList, margin > 0): the forces read only the active
+// pairs, the candidates within d_ij + margin at their last filtering. Checked here:
+// - whole runs give the same bits as with one level (positions, angles, rebuilds, samples), on
+//   one thread (serial and by blocks) and two, sheared and pure-sheared, disks and rods, with
+//   many filterings inside the run;
+// - the active pairs are exactly the candidates within the margin, against the spine distance
+//   of the O(N^2) reference (tests/reference.hpp), at a build and after a filtering;
+// - no contact is ever outside the active pairs: at every step, every touching pair of the
+//   all-images reference is an active pair of the list the next evaluation reads.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <set>
+#include <utility>
+
+#include "reference.hpp"
+#include "same_state.hpp"
+#include "sheared_state.hpp"
+
+using namespace shearjam;
+
+namespace {
+
+struct Outcome {
+  Doubles x, y, theta;
+  std::uint64_t builds = 0, refilters = 0;
+  std::vector<Sample> samples;
+};
+
+// 400 steps (a sample every 100th) of variant v (sheared_state.hpp: disks, rods alpha = 4,
+// alpha = 0.01, pure shear of alpha = 1; 9000 particles) with the list's margin (0: one level).
+Outcome run(int variant, double margin, int threads, std::size_t block = 0) {
+  System s = testing_support::step_variant(variant, 1e-3);
+  s.nlist = NeighborList(s.nlist.skin(), margin); // unbuilt: the first step builds
+  s.set_threads(threads);
+  if (block > 0) s.heun.set_blocks(0, block);
+  Outcome o;
+  for (int k = 0; k < 400; ++k) {
+    if (k % 100 == 99) {
+      o.samples.emplace_back();
+      s.advance(&o.samples.back());
+    } else {
+      s.advance(nullptr);
+    }
+  }
+  o.x = s.particles.x, o.y = s.particles.y, o.theta = s.particles.theta;
+  o.builds = s.nlist.builds();
+  o.refilters = s.nlist.refilters();
+  return o;
+}
+
+// Distance from point (px, py) to the segment a-b.
+double point_segment(double px, double py, double ax, double ay, double bx, double by) {
+  const double ex = bx - ax, ey = by - ay, l2 = ex * ex + ey * ey;
+  const double t = l2 > 0.0 ? std::clamp(((px - ax) * ex + (py - ay) * ey) / l2, 0.0, 1.0) : 0.0;
+  return std::hypot(px - ax - t * ex, py - ay - t * ey);
+}
+
+// The spine distance of i and j (nearest image) minus R_i + R_j, in closed form independent of
+// geometry.hpp: two segments in the plane that do not cross are closest at an end of one of
+// them, so the distance is the least of the four end-to-segment distances (0 if they cross).
+double gap(const Particles& p, const Box& box, int i, int j) {
+  const ref::Vec2 d = ref::image_separation(p, box, i, j); // r_i - r_j
+  const double uix = p.a[i] * std::cos(p.theta[i]), uiy = p.a[i] * std::sin(p.theta[i]);
+  const double ujx = p.a[j] * std::cos(p.theta[j]), ujy = p.a[j] * std::sin(p.theta[j]);
+  const double ax = d.x - uix, ay = d.y - uiy, bx = d.x + uix, by = d.y + uiy; // spine i
+  const double cx = -ujx, cy = -ujy, ex = ujx, ey = ujy;                       // spine j at 0
+  auto side = [](double ox, double oy, double px, double py, double qx, double qy) {
+    return (px - ox) * (qy - oy) - (py - oy) * (qx - ox);
+  };
+  const bool cross = side(ax, ay, bx, by, cx, cy) * side(ax, ay, bx, by, ex, ey) < 0.0 &&
+                     side(cx, cy, ex, ey, ax, ay) * side(cx, cy, ex, ey, bx, by) < 0.0;
+  const double r =
+      cross ? 0.0
+            : std::min(
+                  {point_segment(ax, ay, cx, cy, ex, ey), point_segment(bx, by, cx, cy, ex, ey),
+                   point_segment(cx, cy, ax, ay, bx, by), point_segment(ex, ey, ax, ay, bx, by)});
+  return r - (p.R[i] + p.R[j]);
+}
+
+std::set<std::pair<int, int>> pairs_of(const std::vector<std::int32_t>& start,
+                                       const std::vector<std::int32_t>& nbr) {
+  std::set<std::pair<int, int>> out;
+  for (std::size_t i = 0; i + 1 < start.size(); ++i)
+    for (std::int32_t k = start[i]; k < start[i + 1]; ++k) out.insert({int(i), nbr[k]});
+  return out;
+}
+
+// Every candidate within margin - tol is active, every active one within margin + tol.
+void expect_active_are_within(const NeighborList& nl, const Particles& p, const Box& box,
+                              double tol) {
+  const NeighborList::State st = nl.state();
+  const auto active = pairs_of(nl.start(), nl.nbr());
+  int inside = 0, outside = 0;
+  for (const auto& [i, j] : pairs_of(st.start, st.nbr)) {
+    const double g = gap(p, box, i, j);
+    const bool on = active.count({i, j}) > 0;
+    if (g < nl.margin() - tol) {
+      EXPECT_TRUE(on) << i << " " << j << " gap " << g;
+    }
+    if (g > nl.margin() + tol) {
+      EXPECT_FALSE(on) << i << " " << j << " gap " << g;
+    }
+    (on ? inside : outside) += 1;
+  }
+  EXPECT_EQ(static_cast<std::size_t>(inside), nl.pairs());
+  EXPECT_GT(outside, 0); // the margin leaves candidates out
+}
+
+} // namespace
+
+TEST(TwoLevelList, SameBitsAsOneLevel) {
+  for (int variant : {0, 1, 2, 3})
+    for (const auto& [threads, block] : {std::pair<int, std::size_t>{1, 0}, {1, 512}, {2, 0}}) {
+      const Outcome one = run(variant, 0.0, threads, block);
+      const Outcome two = run(variant, 0.01, threads, block);
+      const std::string at = "variant " + std::to_string(variant) + ", " + std::to_string(threads) +
+                             " threads, block " + std::to_string(block);
+      EXPECT_EQ(one.refilters, 0u) << at;
+      EXPECT_GT(two.refilters, 5u) << at; // filtered again many times inside the run
+      EXPECT_GT(one.builds, 1u) << at;
+      EXPECT_EQ(two.builds, one.builds) << at;
+      EXPECT_TRUE(testing_support::same_bits(two.x, one.x)) << at;
+      EXPECT_TRUE(testing_support::same_bits(two.y, one.y)) << at;
+      EXPECT_TRUE(testing_support::same_bits(two.theta, one.theta)) << at;
+      ASSERT_EQ(two.samples.size(), one.samples.size());
+      for (std::size_t k = 0; k < one.samples.size(); ++k)
+        EXPECT_EQ(std::memcmp(&two.samples[k], &one.samples[k], sizeof(Sample)), 0) << at << k;
+    }
+}
+
+TEST(TwoLevelList, ActivePairsAreTheCandidatesWithinTheMargin) {
+  for (double alpha : {0.0, 4.0}) {
+    System s = testing_support::sheared(600, alpha, alpha > 0 ? 0.88 : 0.84, 1e-3, 300);
+    NeighborList nl(s.nlist.skin(), 0.02);
+    const double g = s.heun.box_strain_at(s.step);
+    nl.build(s.particles, s.box, g);
+    expect_active_are_within(nl, s.particles, s.box, 1e-9);
+    // moved by less than the candidates allow and more than the margin does: filtered again
+    Particles p = s.particles;
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.x[i] += 0.02 * std::sin(0.7 * double(i));
+      p.theta[i] += alpha > 0 ? 0.005 * std::cos(1.3 * double(i)) : 0.0;
+    }
+    const std::uint64_t builds = nl.builds();
+    EXPECT_FALSE(nl.update(p, s.box, g));
+    EXPECT_EQ(nl.builds(), builds);
+    EXPECT_EQ(nl.refilters(), 1u);
+    expect_active_are_within(nl, p, s.box, 1e-9);
+  }
+}
+
+TEST(TwoLevelList, NoContactOutsideTheActivePairs) {
+  for (double alpha : {0.0, 4.0}) {
+    // fast shear, so that the active pairs expire every few steps
+    System s = testing_support::sheared(500, alpha, alpha > 0 ? 0.90 : 0.86, 2e-2, 50);
+    s.nlist = NeighborList(s.nlist.skin(), 0.005);
+    std::uint64_t refilters = 0;
+    std::size_t contacts = 0;
+    for (int k = 0; k < 300; ++k) {
+      s.advance(nullptr);
+      NeighborList next = s.nlist; // what the next step's first evaluation reads
+      next.update(s.particles, s.box, s.heun.box_strain_at(s.step), alpha == 0.0);
+      refilters = std::max(refilters, next.refilters());
+      const auto active = pairs_of(next.start(), next.nbr());
+      const ref::AllPairs all = ref::all_pairs(s.particles, s.box);
+      contacts += all.contacts.size();
+      for (const auto& [ij, type] : all.contacts)
+        ASSERT_TRUE(active.count(ij))
+            << "step " << k << ": contact " << ij.first << " " << ij.second << " not active";
+    }
+    EXPECT_GT(refilters, 20u) << alpha;
+    EXPECT_GT(contacts, 300u * 400u) << alpha;
+  }
+}
