@@ -18,6 +18,7 @@
 #include "reference.hpp"
 #include "same_state.hpp"
 #include "sheared_state.hpp"
+#include "shearjam/species.hpp"
 
 using namespace shearjam;
 
@@ -174,4 +175,45 @@ TEST(TwoLevelList, NoContactOutsideTheActivePairs) {
     EXPECT_GT(refilters, 20u) << alpha;
     EXPECT_GT(contacts, 300u * 400u) << alpha;
   }
+}
+
+// The rods' count of both levels equals the two formulas written out (NeighborList's header:
+// eps_i = |non-affine displacement| + a_i (|dtheta_i| + |dgamma|)), particle range by range, by
+// the arrays and by type, with displacements and turns spread around both thresholds.
+TEST(TwoLevelList, RodCountIsBothFormulas) {
+  System s = testing_support::sheared(1024, 4.0, 0.86, 2e-3, 20);
+  const double g = s.heun.box_strain_at(s.step);
+  s.nlist.build(s.particles, s.box, g);
+  ASSERT_TRUE(s.nlist.two_level());
+  const NeighborList::State ref = s.nlist.state(); // (the active level was filtered from it)
+  Particles p = s.particles;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    p.x[i] += 0.004 * std::sin(0.37 * double(i));
+    p.theta[i] += 0.004 * std::cos(0.91 * double(i)); // the turn alone can cross the margin's
+  }
+  NeighborList::MoveTest t = s.nlist.move_test(p, s.box, g + 1e-4);
+  ASSERT_TRUE(t.ok && t.active);
+  NeighborList::MoveTest typed = t;
+  const Species sp = species_of(p);
+  typed.species = true;
+  typed.a_of[0] = sp.a[0], typed.a_of[1] = sp.a[1];
+  std::int64_t total = 0, total_a = 0;
+  for (std::size_t b = 0; b < p.size(); b += 100) {
+    const std::size_t e = std::min(p.size(), b + 100);
+    std::int64_t expect = 0, expect_a = 0;
+    for (std::size_t i = b; i < e; ++i) {
+      const double dx = p.x[i] - ref.xr[i] - t.dg * ref.yr[i], dy = p.y[i] - ref.yr[i];
+      const double turn = std::abs(p.theta[i] - ref.thr[i]);
+      expect += !(std::hypot(dx, dy) + p.a[i] * (turn + std::abs(t.dg)) < t.thresh);
+      const double ex = p.x[i] - ref.xr[i] - t.a_dg * ref.yr[i], ey = p.y[i] - ref.yr[i];
+      expect_a += !(std::hypot(ex, ey) + p.a[i] * (turn + std::abs(t.a_dg)) < t.a_thresh);
+    }
+    const std::int64_t want = expect * NeighborList::kCandidateUnit + expect_a;
+    EXPECT_EQ(s.nlist.count_moved(t, p, b, e), want) << b;
+    EXPECT_EQ(s.nlist.count_moved(typed, p, b, e), want) << b;
+    total += expect, total_a += expect_a;
+  }
+  EXPECT_EQ(total, 0); // well inside the candidates' skin
+  EXPECT_GT(total_a, 50); // around the margin's threshold
+  EXPECT_LT(total_a, static_cast<std::int64_t>(p.size()) - 50);
 }
