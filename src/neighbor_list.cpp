@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
+#include <cstdint>
 #include <cmath>
 #include <limits>
 
@@ -142,8 +144,17 @@ double sqrt_bound(double t) {
   // {q : sqrt(q) >= t} is [bound, inf) since sqrt is correctly rounded, hence monotone; t^2
   // lies within a few doubles of its lower end
   double q = t * t;
-  while (q > 0.0 && std::sqrt(q) >= t) q = std::nextafter(q, 0.0);
-  while (std::sqrt(q) < t) q = std::nextafter(q, inf);
+  if (!(q < inf)) return q; // (t^2 overflows: no finite q has sqrt(q) >= t)
+  // the next double towards 0 or towards infinity of a finite q >= 0: its bits minus or plus
+  // one, what std::nextafter gives without its call (this runs four times per step)
+  const auto down = [](double v) {
+    return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) - 1);
+  };
+  const auto up = [](double v) {
+    return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) + 1);
+  };
+  while (q > 0.0 && std::sqrt(q) >= t) q = down(q);
+  while (std::sqrt(q) < t) q = up(q);
   return q;
 }
 
