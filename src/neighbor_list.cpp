@@ -136,6 +136,19 @@ bool within(const Particles& p, const Box& box, const double* ux, const double* 
   return g.r2 < cut * cut;
 }
 
+// The largest eps_i of count_over's formula over [0, n) (NaN if any is: no bound).
+double max_moved(const Particles& p, double dg, const double* xr, const double* yr,
+                 const double* thr) {
+  double top = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double dx = p.x[i] - xr[i] - dg * yr[i], dy = p.y[i] - yr[i];
+    const double eps =
+        std::sqrt(dx * dx + dy * dy) + p.a[i] * (std::abs(p.theta[i] - thr[i]) + std::abs(dg));
+    if (!(eps <= top)) top = eps; // (NaN stays)
+  }
+  return top;
+}
+
 } // namespace
 
 double sqrt_bound(double t) {
@@ -193,11 +206,32 @@ NeighborList::MoveTest NeighborList::move_test(const Particles& p, const Box& bo
   t.active = true;
   // mirrored candidates: no active state to count against, so the count fails and filters
   if (!filtered_) t.a_thresh = t.a_sq_bound = 0.0;
+  // Both tests sheared (lx = ly = 1): for every particle, by the triangle inequality on the
+  // displacement, the turn and the strain since each level's state,
+  //   eps_i(candidates) <= eps_i(active) + eps_i(candidates, at the filtering) (1 + |a_dg|)
+  // (the last factor: the affine term of the candidates is taken at y_ref, the active's at the
+  // y of the filtering, which differ by at most that eps). With every eps_i(active) below
+  // a_thresh, no candidate eps_i reaches thresh if the sum below stays under it by more than
+  // the round-off of the counts (a few ulps of coordinates below Lx + Ly).
+  const double err = 1e-12 * (1.0 + box.Lx + box.Ly);
+  t.candidates_pass = filtered_ && a_ok && t.ok && t.lx == 1.0 && t.ly == 1.0 &&
+                      t.a_lx == 1.0 && t.a_ly == 1.0 &&
+                      t.a_thresh + eps_at_filter_ * (1.0 + std::abs(t.a_dg)) + 4.0 * err <
+                          t.thresh;
   return t;
 }
 
 std::int64_t NeighborList::count_moved(const MoveTest& t, const Particles& p, std::size_t b,
                                        std::size_t e) const {
+  if (t.active && t.candidates_pass) { // the active count alone
+    if (t.disks)
+      return count_over_disks(b, e, t.a_lx, t.a_ly, t.a_dg, t.a_sq_bound, p, xa_.data(),
+                              ya_.data());
+    return t.species ? count_over<true>(b, e, t.a_lx, t.a_ly, t.a_dg, t.a_thresh, p, t.a_of,
+                                        xa_.data(), ya_.data(), tha_.data())
+                     : count_over<false>(b, e, t.a_lx, t.a_ly, t.a_dg, t.a_thresh, p, t.a_of,
+                                         xa_.data(), ya_.data(), tha_.data());
+  }
   if (t.active) {
     if (t.disks)
       return count_over_disks_both(b, e, t, p, xr_.data(), yr_.data(), xa_.data(), ya_.data());
@@ -227,15 +261,31 @@ bool NeighborList::update(const Particles& p, const Box& box, double gamma_total
   return update_counted(p, box, gamma_total, t, moved);
 }
 
+std::int64_t NeighborList::count_candidates(const MoveTest& t, const Particles& p) const {
+  MoveTest c = t;
+  c.active = false;
+  return count_chunks(p.size(), threads_,
+                      [&](std::size_t b, std::size_t e) { return count_moved(c, p, b, e); });
+}
+
 bool NeighborList::update_counted(const Particles& p, const Box& box, double gamma_total,
                                   const MoveTest& t, std::int64_t moved) {
-  // two levels: moved = kCandidateUnit x candidates' count + active count, each >= 0
-  const std::int64_t candidates = t.active ? moved / kCandidateUnit : moved;
-  if (!built_ || !t.ok || candidates != 0) {
+  if (!built_ || !t.ok) {
     build(p, box, gamma_total);
     return true;
   }
-  if (t.active && moved % kCandidateUnit != 0) refilter(p, box, gamma_total);
+  // two levels: moved = kCandidateUnit x candidates' count + active count, each >= 0, or the
+  // active count alone (candidates_pass: the candidates' is 0 if that is, else counted here)
+  std::int64_t candidates = moved, active = 0;
+  if (t.active && t.candidates_pass)
+    active = moved, candidates = moved > 0 ? count_candidates(t, p) : 0;
+  else if (t.active)
+    candidates = moved / kCandidateUnit, active = moved % kCandidateUnit;
+  if (candidates != 0) {
+    build(p, box, gamma_total);
+    return true;
+  }
+  if (active != 0) refilter(p, box, gamma_total);
   return false;
 }
 
@@ -274,12 +324,18 @@ void NeighborList::build(const Particles& p, const Box& box, double gamma_total)
 void NeighborList::refilter(const Particles& p, const Box& box, double gamma_total) {
   ++refilters_;
   filter(p, box, gamma_total, true);
+  // the candidates' largest eps_i now (sheared: MoveTest::candidates_pass), else no bound
+  const bool sheared = box.Lx == Lx_ref_ && box.Ly == Ly_ref_;
+  eps_at_filter_ = sheared ? max_moved(p, gamma_total - gamma_ref_, xr_.data(), yr_.data(),
+                                       thr_.data())
+                           : std::numeric_limits<double>::infinity();
 }
 
 void NeighborList::filter(const Particles& p, const Box& box, double gamma_total,
                           bool turn_directions) {
   const std::size_t n = p.size();
   filtered_ = true;
+  eps_at_filter_ = 0.0; // (at a build; refilter sets it)
   gamma_a_ = gamma_total;
   Lx_a_ = box.Lx;
   Ly_a_ = box.Ly;

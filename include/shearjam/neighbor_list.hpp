@@ -81,6 +81,9 @@ public:
     // filtering); the count is then kCandidateUnit x (candidates' count) + active count
     bool active = false;
     double a_lx = 1.0, a_ly = 1.0, a_dg = 0.0, a_thresh = 0.0, a_sq_bound = 0.0;
+    // the candidates' count is 0 whenever the active count is (a bound from the last
+    // filtering: refilter), so only the active count is taken, and returned alone
+    bool candidates_pass = false;
     bool disks = false;
     // with species: the spine half-lengths by Particles::type (Species::a), read instead of
     // p.a (the same values, so the same count)
@@ -170,6 +173,8 @@ private:
   // (refilter: counted in refilters(); filter: turn_directions = false reuses the build's).
   void refilter(const Particles& p, const Box& box, double gamma_total);
   void filter(const Particles& p, const Box& box, double gamma_total, bool turn_directions);
+  // The candidates' count alone (one level's), over every particle.
+  std::int64_t count_candidates(const MoveTest& t, const Particles& p) const;
   // Until the next filtering, the active pairs are all the candidates (valid with any
   // displacement) and their test always fails.
   void mirror_candidates();
@@ -189,6 +194,9 @@ private:
   // the active level (two levels only; not checkpointed: no bit depends on it)
   double margin_;
   bool filtered_ = false; // false: the active pairs mirror the candidates
+  // a bound on max_i eps_i against the candidates at the last filtering (sheared box; infinity:
+  // none), which makes MoveTest::candidates_pass
+  double eps_at_filter_ = 0.0;
   std::uint64_t refilters_ = 0;
   double gamma_a_ = 0.0, Lx_a_ = 0.0, Ly_a_ = 0.0;
   mutable double range_a_ = -1.0;

@@ -75,6 +75,11 @@ TEST(ListCount, DisksCountAsTheSquareRootDoes) {
     // two levels (System's list): the active pairs were filtered at the build, from the same
     // positions, so their count is the same formula with the margin's threshold
     ASSERT_TRUE(t.active);
+    // just built: the candidates' count is 0 whenever the active one is (sheared box only)
+    EXPECT_EQ(t.candidates_pass, scaled == 0);
+    NeighborList::MoveTest fused = t, alone = t; // both counts, the active count alone
+    fused.candidates_pass = false;
+    alone.candidates_pass = true;
     std::int64_t total = 0, total_a = 0;
     for (std::size_t b = 0; b < p.size(); b += 100) {
       const std::size_t e = std::min(p.size(), b + 100);
@@ -87,8 +92,10 @@ TEST(ListCount, DisksCountAsTheSquareRootDoes) {
         const double ey = p.y[i] - t.a_ly * ref.yr[i];
         expect_a += !(std::sqrt(ex * ex + ey * ey) < t.a_thresh);
       }
-      EXPECT_EQ(s.nlist.count_moved(t, p, b, e), expect * NeighborList::kCandidateUnit + expect_a)
+      EXPECT_EQ(s.nlist.count_moved(fused, p, b, e),
+                expect * NeighborList::kCandidateUnit + expect_a)
           << b;
+      EXPECT_EQ(s.nlist.count_moved(alone, p, b, e), expect_a) << b;
       total += expect;
       total_a += expect_a;
     }

@@ -133,6 +133,7 @@ TEST(Species, ListCountByTypeIsTheArraysCount) {
   }
   NeighborList::MoveTest arrays = s.nlist.move_test(p, s.box, s.heun.box_strain_at(s.step));
   ASSERT_TRUE(arrays.ok);
+  arrays.candidates_pass = false; // (both levels' counts)
   NeighborList::MoveTest typed = arrays;
   typed.species = true;
   typed.a_of[0] = sp.a[0];

@@ -193,6 +193,8 @@ TEST(TwoLevelList, RodCountIsBothFormulas) {
   }
   NeighborList::MoveTest t = s.nlist.move_test(p, s.box, g + 1e-4);
   ASSERT_TRUE(t.ok && t.active);
+  EXPECT_TRUE(t.candidates_pass); // (just built)
+  t.candidates_pass = false;       // both levels' counts
   NeighborList::MoveTest typed = t;
   const Species sp = species_of(p);
   typed.species = true;
@@ -211,6 +213,9 @@ TEST(TwoLevelList, RodCountIsBothFormulas) {
     const std::int64_t want = expect * NeighborList::kCandidateUnit + expect_a;
     EXPECT_EQ(s.nlist.count_moved(t, p, b, e), want) << b;
     EXPECT_EQ(s.nlist.count_moved(typed, p, b, e), want) << b;
+    NeighborList::MoveTest alone = typed; // the active count alone
+    alone.candidates_pass = true;
+    EXPECT_EQ(s.nlist.count_moved(alone, p, b, e), expect_a) << b;
     total += expect, total_a += expect_a;
   }
   EXPECT_EQ(total, 0); // well inside the candidates' skin
