@@ -5,7 +5,7 @@
 // (> 1: B is faster) and each side's median ns per particle-step. Pin it (taskset -c 1).
 //   shearjam_bench_ab A.gsd B.gsd N ALPHA PHI [ROUNDS (16)] [STEPS per chunk] [THREADS (1)]
 //                     [two-evaluations-A | fresh-count-A | arrays-A | no-ring-A |
-//                      turn-each-step-A]
+//                      turn-each-step-A | one-level-A]
 // Both step as shearjam run does (Heun::set_carry_count, System::advance_unsampled), unless:
 // two-evaluations-A: A's steps run their two evaluations one after the other, B's in one sweep
 // (Heun::set_one_sweep; one thread by blocks only), the same bits: pass the same state twice.
@@ -17,6 +17,8 @@
 // scratch (Heun::set_force_ring; the same bits: pass the same state twice).
 // turn-each-step-A: A advances step by step (System::advance), B as shearjam run does
 // (System::advance_unsampled: the disks' common turn once per call; the same bits).
+// one-level-A: A's neighbour list has one level (margin 0), B's two (the default margin: the
+// forces read only the active pairs; the same bits).
 // STEPS defaults to 2e7 / N (about half a second of disks). Rate 1e-4, the rest the defaults
 // of shearjam run; 100 warm-up steps each.
 #include <algorithm>
@@ -37,7 +39,7 @@ int main(int argc, char** argv) {
   if (argc < 6) {
     std::fprintf(stderr, "usage: shearjam_bench_ab A.gsd B.gsd N ALPHA PHI [ROUNDS] [STEPS] "
                          "[THREADS] [two-evaluations-A | fresh-count-A | arrays-A | no-ring-A | "
-                         "turn-each-step-A]\n");
+                         "turn-each-step-A | one-level-A]\n");
     return 2;
   }
   const long N = std::atol(argv[3]);
@@ -48,10 +50,10 @@ int main(int argc, char** argv) {
   const std::string mode = argc > 9 ? argv[9] : "";
   const bool two_a = mode == "two-evaluations-A", fresh_a = mode == "fresh-count-A",
              arrays_a = mode == "arrays-A", no_ring_a = mode == "no-ring-A",
-             each_a = mode == "turn-each-step-A";
-  if (argc > 9 && !two_a && !fresh_a && !arrays_a && !no_ring_a && !each_a) {
+             each_a = mode == "turn-each-step-A", one_level_a = mode == "one-level-A";
+  if (argc > 9 && !two_a && !fresh_a && !arrays_a && !no_ring_a && !each_a && !one_level_a) {
     std::fprintf(stderr, "bench_ab: the 9th argument must be two-evaluations-A, fresh-count-A, "
-                         "arrays-A, no-ring-A or turn-each-step-A\n");
+                         "arrays-A, no-ring-A, turn-each-step-A or one-level-A\n");
     return 2;
   }
   if (N < 1 || rounds < 1 || steps < 1 || threads < 1) {
@@ -65,6 +67,7 @@ int main(int argc, char** argv) {
   if (no_ring_a) a.heun.set_force_ring(false);
   if (fresh_a) a.heun.set_carry_count(false);
   if (arrays_a) a.heun.set_species_tables(false);
+  if (one_level_a) a.nlist = NeighborList(a.nlist.skin(), 0.0); // (built at the first step)
   for (System* x : s) {
     x->set_threads(threads);
     for (int k = 0; k < 100; ++k) x->advance(nullptr);

@@ -25,7 +25,10 @@ inline constexpr double kAutoSkin = -1.0; // System: use default_skin(alpha)
 // The margin of the list's active level (NeighborList, two levels): the forces read only the
 // listed pairs within d_ij + margin at their last filtering. Speed alone, as the skin: no bit
 // depends on it (docs/performance.md, session 24).
-inline double default_margin(double alpha) { return alpha > 0.0 ? 0.01 : 0.01; }
+// 0.01 for every shape: the fastest of 0.003-0.02 for disks (N = 1024: 2.03 active pairs per
+// particle of 2.55 listed, a filtering every ~270 steps at rate 1e-4) and as fast as any for
+// rods at alpha = 4 and 0.01.
+inline double default_margin(double /*alpha*/) { return 0.01; }
 
 // The state of one run: particles, box, neighbour list, integrator, step counter.
 struct System {
