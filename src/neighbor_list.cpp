@@ -123,8 +123,17 @@ count_over_disks_both(std::size_t b, std::size_t e, const NeighborList::MoveTest
   return over * NeighborList::kCandidateUnit + over_a;
 }
 
-// The listing criterion: the spines of i and j closer than R_i + R_j + skin (a cheap test on
-// the centres first). ux, uy: the particles' spine directions.
+// The centres of i and j closer than a_i + a_j + R_i + R_j + skin (nearest image).
+bool near_centres(const Particles& p, const Box& box, std::size_t i, std::size_t j,
+                  double skin) {
+  double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
+  box.minimum_image(dx, dy);
+  const double reach = p.a[i] + p.a[j] + p.R[i] + p.R[j] + skin;
+  return dx * dx + dy * dy < reach * reach;
+}
+
+// The listing criterion: the spines of i and j closer than R_i + R_j + skin (near_centres'
+// test first). ux, uy: the particles' spine directions.
 bool within(const Particles& p, const Box& box, const double* ux, const double* uy,
             std::size_t i, std::size_t j, double skin) {
   double dx = p.x[i] - p.x[j], dy = p.y[i] - p.y[j];
@@ -309,6 +318,10 @@ void NeighborList::fill_first() {
   first_.resize(np);
   for (std::size_t i = 0; i < n; ++i)
     std::fill(first_.begin() + st[i], first_.begin() + st[i + 1], static_cast<std::int32_t>(i));
+  new_generation();
+}
+
+void NeighborList::new_generation() {
   static std::atomic<std::uint64_t> next{0};
   generation_ = ++next;
 }
@@ -348,17 +361,39 @@ void NeighborList::filter(const Particles& p, const Box& box, double gamma_total
     uy_.resize(n);
     sin_cos_array(p.theta.data(), uy_.data(), ux_.data(), n);
   }
+  // On the list's threads: which candidates stay and how many per particle, their offsets
+  // (serial prefix sum), then the pairs written at them (the same list for any count).
+  const std::int32_t *st = start_.data(), *nb = nbr_.data();
+  keep_.resize(nbr_.size());
   start_a_.assign(n + 1, 0);
-  nbr_a_.clear();
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::int32_t k = start_[i]; k < start_[i + 1]; ++k) {
-      const auto j = static_cast<std::size_t>(nbr_[static_cast<std::size_t>(k)]);
-      if (within(p, box, ux_.data(), uy_.data(), i, j, margin_))
-        nbr_a_.push_back(static_cast<std::int32_t>(j));
+  std::uint8_t* keep = keep_.data();
+  std::int32_t* count = start_a_.data() + 1;
+  const double *ux = ux_.data(), *uy = uy_.data(), *a = p.a.data();
+  for_chunks(n, threads_, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i) {
+      std::int32_t c = 0;
+      for (std::int32_t k = st[i]; k < st[i + 1]; ++k) {
+        const auto j = static_cast<std::size_t>(nb[k]);
+        // disks: the centres' test of within() alone, since their spines are points
+        const bool in = a[i] == 0.0 && a[j] == 0.0 ? near_centres(p, box, i, j, margin_)
+                                                   : within(p, box, ux, uy, i, j, margin_);
+        keep[k] = in;
+        c += in;
+      }
+      count[i] = c;
     }
-    start_a_[i + 1] = static_cast<std::int32_t>(nbr_a_.size());
-  }
-  fill_first();
+  });
+  for (std::size_t i = 0; i < n; ++i) start_a_[i + 1] += start_a_[i];
+  nbr_a_.resize(static_cast<std::size_t>(start_a_[n]));
+  first_.resize(nbr_a_.size());
+  std::int32_t *out = nbr_a_.data(), *first = first_.data();
+  const std::int32_t* at = start_a_.data();
+  for_chunks(n, threads_, [&](std::size_t b, std::size_t e) {
+    for (std::size_t i = b; i < e; ++i)
+      for (std::int32_t k = st[i], q = at[i]; k < st[i + 1]; ++k)
+        if (keep[k]) out[q] = nb[k], first[q++] = static_cast<std::int32_t>(i);
+  });
+  new_generation();
 }
 
 void NeighborList::mirror_candidates() {

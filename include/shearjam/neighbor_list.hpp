@@ -168,6 +168,7 @@ private:
                   double& sq_bound) const;
 
   void fill_first(); // first_ from start() and nbr(); a new generation_
+  void new_generation();
   void build_candidates(const Particles& p, const Box& box, double gamma_total);
   // The active pairs: the candidates within d_ij + margin now, and the state they were taken at
   // (refilter: counted in refilters(); filter: turn_directions = false reuses the build's).
@@ -202,6 +203,7 @@ private:
   mutable double range_a_ = -1.0;
   Doubles xa_, ya_, tha_;
   std::vector<std::int32_t> start_a_, nbr_a_;
+  std::vector<std::uint8_t> keep_; // filter scratch: whether each candidate stays
   // cell-list scratch (kept to avoid allocation on rebuild)
   std::vector<std::int32_t> cell_head_, cell_next_, cell_of_;
   std::vector<double> ux_, uy_;

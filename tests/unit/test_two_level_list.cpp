@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstring>
 #include <set>
+#include <tuple>
 #include <utility>
 
 #include "reference.hpp"
@@ -221,4 +222,36 @@ TEST(TwoLevelList, RodCountIsBothFormulas) {
   EXPECT_EQ(total, 0); // well inside the candidates' skin
   EXPECT_GT(total_a, 50); // around the margin's threshold
   EXPECT_LT(total_a, static_cast<std::int64_t>(p.size()) - 50);
+}
+
+// The filtering runs on the list's threads (from kParallelMin particles): the same active
+// pairs, in the same order, on 1, 2 and 3 threads, at a build and at a filtering.
+TEST(TwoLevelList, FilterSameOnEveryThreadCount) {
+  for (double alpha : {0.0, 4.0}) {
+    System s = testing_support::sheared(9000, alpha, alpha > 0 ? 0.88 : 0.84, 1e-3, 40);
+    const double g = s.heun.box_strain_at(s.step);
+    Particles p = s.particles;
+    for (std::size_t i = 0; i < p.size(); ++i) p.y[i] += 0.01 * std::sin(0.3 * double(i));
+    std::vector<std::int32_t> start[2], nbr[2], first[2];
+    for (int threads : {1, 2, 3}) {
+      NeighborList nl(s.nlist.skin(), 0.01);
+      nl.set_threads(threads);
+      nl.build(s.particles, s.box, g);
+      const auto built = std::make_tuple(nl.start(), nl.nbr(), nl.first());
+      EXPECT_FALSE(nl.update(p, s.box, g)); // filtered again, not rebuilt
+      ASSERT_EQ(nl.refilters(), 1u);
+      if (threads == 1) {
+        start[0] = std::get<0>(built), nbr[0] = std::get<1>(built), first[0] = std::get<2>(built);
+        start[1] = nl.start(), nbr[1] = nl.nbr(), first[1] = nl.first();
+        continue;
+      }
+      EXPECT_EQ(std::get<0>(built), start[0]) << threads;
+      EXPECT_EQ(std::get<1>(built), nbr[0]) << threads;
+      EXPECT_EQ(std::get<2>(built), first[0]) << threads;
+      EXPECT_EQ(nl.start(), start[1]) << threads;
+      EXPECT_EQ(nl.nbr(), nbr[1]) << threads;
+      EXPECT_EQ(nl.first(), first[1]) << threads;
+    }
+    EXPECT_NE(nbr[0], nbr[1]); // the filtering changed the active pairs
+  }
 }
