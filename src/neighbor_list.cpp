@@ -210,7 +210,7 @@ NeighborList::MoveTest NeighborList::move_test(const Particles& p, const Box& bo
              t.ly, t.dg, t.thresh, t.sq_bound);
   if (!two_level()) return t;
   bool a_ok = false;
-  level_test(p, box, gamma_total, {margin_, gamma_a_, Lx_a_, Ly_a_, &range_a_}, a_ok, t.a_lx,
+  level_test(p, box, gamma_total, {margin_a_, gamma_a_, Lx_a_, Ly_a_, &range_a_}, a_ok, t.a_lx,
              t.a_ly, t.a_dg, t.a_thresh, t.a_sq_bound);
   t.active = true;
   // mirrored candidates: no active state to count against, so the count fails and filters
@@ -279,6 +279,7 @@ std::int64_t NeighborList::count_candidates(const MoveTest& t, const Particles& 
 
 bool NeighborList::update_counted(const Particles& p, const Box& box, double gamma_total,
                                   const MoveTest& t, std::int64_t moved) {
+  ++tests_;
   if (!built_ || !t.ok) {
     build(p, box, gamma_total);
     return true;
@@ -336,6 +337,11 @@ void NeighborList::build(const Particles& p, const Box& box, double gamma_total)
 
 void NeighborList::refilter(const Particles& p, const Box& box, double gamma_total) {
   ++refilters_;
+  // the active level expired after tests_ tests: a wider margin if that was soon
+  if (tests_ < kShortLife)
+    margin_a_ = std::min(2.0 * margin_a_, 0.5 * skin_);
+  else if (tests_ > kLongLife)
+    margin_a_ = std::max(0.5 * margin_a_, margin_);
   filter(p, box, gamma_total, true);
   // the candidates' largest eps_i now (sheared: MoveTest::candidates_pass), else no bound
   const bool sheared = box.Lx == Lx_ref_ && box.Ly == Ly_ref_;
@@ -347,7 +353,9 @@ void NeighborList::refilter(const Particles& p, const Box& box, double gamma_tot
 void NeighborList::filter(const Particles& p, const Box& box, double gamma_total,
                           bool turn_directions) {
   const std::size_t n = p.size();
+  const double m = margin_a_;
   filtered_ = true;
+  tests_ = 0;
   eps_at_filter_ = 0.0; // (at a build; refilter sets it)
   gamma_a_ = gamma_total;
   Lx_a_ = box.Lx;
@@ -375,8 +383,8 @@ void NeighborList::filter(const Particles& p, const Box& box, double gamma_total
       for (std::int32_t k = st[i]; k < st[i + 1]; ++k) {
         const auto j = static_cast<std::size_t>(nb[k]);
         // disks: the centres' test of within() alone, since their spines are points
-        const bool in = a[i] == 0.0 && a[j] == 0.0 ? near_centres(p, box, i, j, margin_)
-                                                   : within(p, box, ux, uy, i, j, margin_);
+        const bool in = a[i] == 0.0 && a[j] == 0.0 ? near_centres(p, box, i, j, m)
+                                                   : within(p, box, ux, uy, i, j, m);
         keep[k] = in;
         c += in;
       }

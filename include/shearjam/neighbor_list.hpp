@@ -44,7 +44,7 @@ class NeighborList {
 public:
   // skin > 0, units of 2R_s; margin: the active level's, 0 (one level) or in (0, skin).
   explicit NeighborList(double skin = 0.4, double margin = 0.0)
-      : skin_(skin), margin_(margin > 0.0 && margin < skin ? margin : 0.0) {}
+      : skin_(skin), margin_(margin > 0.0 && margin < skin ? margin : 0.0), margin_a_(margin_) {}
 
   // Rebuilds the list for the current state (O(N) with cells; a side too short for 3 cells is
   // one row of cells; O(N^2) only for boxes too small for 3 cells along either side). The box must
@@ -111,7 +111,13 @@ public:
   // The candidates (one level: the same pairs).
   std::size_t candidate_pairs() const { return nbr_.size(); }
   bool two_level() const { return margin_ > 0.0; }
-  double margin() const { return margin_; }
+  // The margin of the active pairs now. It adapts to how fast they expire (filter_margin): from
+  // the constructor's, doubled after an active level that lasted fewer than kShortLife tests,
+  // up to skin / 2, and halved back after one that lasted more than kLongLife. A filtering
+  // costs about as much as a few evaluations, so fast motion (a random start, high rates) must
+  // not filter every few steps. Speed alone: no bit depends on it.
+  double margin() const { return margin_a_; }
+  static constexpr std::uint64_t kShortLife = 100, kLongLife = 800;
   // Filterings of the active pairs since construction, rebuilds excluded (not checkpointed).
   std::uint64_t refilters() const { return refilters_; }
   // Identifies the list's current contents, unique in the process (a new value at every build
@@ -193,7 +199,8 @@ private:
   std::vector<std::int32_t> first_; // derived from start() (not checkpointed)
   std::uint64_t generation_ = 0;    // derived (not checkpointed)
   // the active level (two levels only; not checkpointed: no bit depends on it)
-  double margin_;
+  double margin_, margin_a_; // the constructor's margin, the active pairs' now
+  std::uint64_t tests_ = 0;  // update_counted calls since the last filtering
   bool filtered_ = false; // false: the active pairs mirror the candidates
   // a bound on max_i eps_i against the candidates at the last filtering (sheared box; infinity:
   // none), which makes MoveTest::candidates_pass

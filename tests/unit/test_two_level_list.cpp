@@ -173,7 +173,8 @@ TEST(TwoLevelList, NoContactOutsideTheActivePairs) {
         ASSERT_TRUE(active.count(ij))
             << "step " << k << ": contact " << ij.first << " " << ij.second << " not active";
     }
-    EXPECT_GT(refilters, 20u) << alpha;
+    EXPECT_GT(refilters, 10u) << alpha;
+    EXPECT_GT(s.nlist.margin(), 0.005) << alpha; // widened: the active pairs expired fast
     EXPECT_GT(contacts, 300u * 400u) << alpha;
   }
 }
@@ -184,18 +185,19 @@ TEST(TwoLevelList, NoContactOutsideTheActivePairs) {
 TEST(TwoLevelList, RodCountIsBothFormulas) {
   System s = testing_support::sheared(1024, 4.0, 0.86, 2e-3, 20);
   const double g = s.heun.box_strain_at(s.step);
-  s.nlist.build(s.particles, s.box, g);
-  ASSERT_TRUE(s.nlist.two_level());
-  const NeighborList::State ref = s.nlist.state(); // (the active level was filtered from it)
+  NeighborList& nl = s.nlist = NeighborList(s.nlist.skin(), 0.01); // (the margin not adapted)
+  nl.build(s.particles, s.box, g);
+  ASSERT_TRUE(nl.two_level());
+  const NeighborList::State ref = nl.state(); // (the active level was filtered from it)
   Particles p = s.particles;
   for (std::size_t i = 0; i < p.size(); ++i) {
     p.x[i] += 0.004 * std::sin(0.37 * double(i));
     p.theta[i] += 0.004 * std::cos(0.91 * double(i)); // the turn alone can cross the margin's
   }
-  NeighborList::MoveTest t = s.nlist.move_test(p, s.box, g + 1e-4);
+  NeighborList::MoveTest t = nl.move_test(p, s.box, g + 1e-4);
   ASSERT_TRUE(t.ok && t.active);
   EXPECT_TRUE(t.candidates_pass); // (just built)
-  t.candidates_pass = false;       // both levels' counts
+  t.candidates_pass = false;      // both levels' counts
   NeighborList::MoveTest typed = t;
   const Species sp = species_of(p);
   typed.species = true;
@@ -219,7 +221,7 @@ TEST(TwoLevelList, RodCountIsBothFormulas) {
     EXPECT_EQ(s.nlist.count_moved(alone, p, b, e), expect_a) << b;
     total += expect, total_a += expect_a;
   }
-  EXPECT_EQ(total, 0); // well inside the candidates' skin
+  EXPECT_EQ(total, 0);    // well inside the candidates' skin
   EXPECT_GT(total_a, 50); // around the margin's threshold
   EXPECT_LT(total_a, static_cast<std::int64_t>(p.size()) - 50);
 }
@@ -254,4 +256,40 @@ TEST(TwoLevelList, FilterSameOnEveryThreadCount) {
     }
     EXPECT_NE(nbr[0], nbr[1]); // the filtering changed the active pairs
   }
+}
+
+// The margin adapts to how long the active pairs last (NeighborList::margin): doubled, up to
+// skin / 2, at a filtering that came fewer than kShortLife tests after the last one, halved
+// back towards the constructor's after more than kLongLife; each time the active pairs are the
+// candidates within the new margin.
+TEST(TwoLevelList, MarginFollowsHowLongTheActivePairsLast) {
+  System s = testing_support::sheared(600, 0.0, 0.84, 1e-3, 300);
+  NeighborList nl(s.nlist.skin(), 0.01); // disks: skin 0.2
+  const double g = s.heun.box_strain_at(s.step);
+  Particles p = s.particles;
+  nl.build(p, s.box, g);
+  double shift = 0.0;
+  auto move = [&](double dx) { // every particle along x: eps_i = the distance moved
+    shift += dx;
+    for (std::size_t i = 0; i < p.size(); ++i) p.x[i] += dx;
+  };
+  for (double m : {0.02, 0.04, 0.08, 0.1}) { // each filtering one test after the last
+    move(0.51 * nl.margin());
+    EXPECT_FALSE(nl.update(p, s.box, g, true)) << m;
+    EXPECT_DOUBLE_EQ(nl.margin(), m);
+    expect_active_are_within(nl, p, s.box, 1e-9);
+  }
+  EXPECT_EQ(nl.refilters(), 4u);
+  EXPECT_EQ(nl.builds(), 1u);
+  move(0.1 - shift + 1e-3); // past the candidates' skin / 2: rebuilt, the margin kept
+  EXPECT_TRUE(nl.update(p, s.box, g, true));
+  EXPECT_DOUBLE_EQ(nl.margin(), 0.1);
+  for (std::uint64_t k = 0; k <= NeighborList::kLongLife; ++k)
+    EXPECT_FALSE(nl.update(p, s.box, g, true));
+  EXPECT_EQ(nl.refilters(), 4u);
+  move(0.051); // the active pairs expire after a long life: the margin halved
+  EXPECT_FALSE(nl.update(p, s.box, g, true));
+  EXPECT_EQ(nl.refilters(), 5u);
+  EXPECT_DOUBLE_EQ(nl.margin(), 0.05);
+  expect_active_are_within(nl, p, s.box, 1e-9);
 }
