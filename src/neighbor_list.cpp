@@ -208,7 +208,7 @@ NeighborList::MoveTest NeighborList::move_test(const Particles& p, const Box& bo
   if (!built_) return t; // nothing to count against: rebuild
   level_test(p, box, gamma_total, {skin_, gamma_ref_, Lx_ref_, Ly_ref_, &range_}, t.ok, t.lx,
              t.ly, t.dg, t.thresh, t.sq_bound);
-  if (!two_level()) return t;
+  if (!split()) return t;
   bool a_ok = false;
   level_test(p, box, gamma_total, {margin_a_, gamma_a_, Lx_a_, Ly_a_, &range_a_}, a_ok, t.a_lx,
              t.a_ly, t.a_dg, t.a_thresh, t.a_sq_bound);
@@ -280,6 +280,7 @@ std::int64_t NeighborList::count_candidates(const MoveTest& t, const Particles& 
 bool NeighborList::update_counted(const Particles& p, const Box& box, double gamma_total,
                                   const MoveTest& t, std::int64_t moved) {
   ++tests_;
+  ++build_tests_;
   if (!built_ || !t.ok) {
     build(p, box, gamma_total);
     return true;
@@ -328,8 +329,11 @@ void NeighborList::new_generation() {
 }
 
 void NeighborList::build(const Particles& p, const Box& box, double gamma_total) {
+  const bool short_life = builds_ > 0 && build_tests_ < kShortLife;
   build_candidates(p, box, gamma_total);
-  if (two_level())
+  build_tests_ = 0;
+  dormant_ = short_life;
+  if (split())
     filter(p, box, gamma_total, false);
   else
     fill_first();
@@ -406,6 +410,7 @@ void NeighborList::filter(const Particles& p, const Box& box, double gamma_total
 
 void NeighborList::mirror_candidates() {
   filtered_ = false;
+  dormant_ = false;
   if (two_level()) {
     start_a_ = start_;
     nbr_a_ = nbr_;

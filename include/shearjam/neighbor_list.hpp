@@ -103,14 +103,18 @@ public:
 
   // CSR half list of the pairs the forces read (two levels: the active ones): neighbours of i
   // are nbr()[start()[i] .. start()[i+1]), all j > i, in increasing order.
-  const std::vector<std::int32_t>& start() const { return two_level() ? start_a_ : start_; }
-  const std::vector<std::int32_t>& nbr() const { return two_level() ? nbr_a_ : nbr_; }
+  const std::vector<std::int32_t>& start() const { return split() ? start_a_ : start_; }
+  const std::vector<std::int32_t>& nbr() const { return split() ? nbr_a_ : nbr_; }
   // The same pairs as a flat list: pair k is (first()[k], nbr()[k]), in the CSR order.
   const std::vector<std::int32_t>& first() const { return first_; }
   std::size_t pairs() const { return nbr().size(); }
   // The candidates (one level: the same pairs).
   std::size_t candidate_pairs() const { return nbr_.size(); }
   bool two_level() const { return margin_ > 0.0; }
+  // Two levels in use now: not while the candidates themselves last fewer than kShortLife
+  // tests (a random start, fast compression), when a filtering per build would cost more than
+  // the pairs it leaves out; from a build after a longer life on, they are split again.
+  bool split() const { return two_level() && !dormant_; }
   // The margin of the active pairs now. It adapts to how fast they expire (filter_margin): from
   // the constructor's, doubled after an active level that lasted fewer than kShortLife tests,
   // up to skin / 2, and halved back after one that lasted more than kLongLife. A filtering
@@ -201,6 +205,8 @@ private:
   // the active level (two levels only; not checkpointed: no bit depends on it)
   double margin_, margin_a_; // the constructor's margin, the active pairs' now
   std::uint64_t tests_ = 0;  // update_counted calls since the last filtering
+  std::uint64_t build_tests_ = 0; // and since the last build
+  bool dormant_ = false;          // see split()
   bool filtered_ = false; // false: the active pairs mirror the candidates
   // a bound on max_i eps_i against the candidates at the last filtering (sheared box; infinity:
   // none), which makes MoveTest::candidates_pass

@@ -60,6 +60,7 @@ TEST(ListCount, DisksCountAsTheSquareRootDoes) {
   for (int scaled = 0; scaled < 2; ++scaled) {
     Box box = s.box;
     double g = s.heun.box_strain_at(s.step);
+    s.nlist = NeighborList(s.nlist.skin(), default_margin(0.0)); // (its first build: two levels)
     s.nlist.build(s.particles, box, g);
     Particles p = s.particles;
     for (std::size_t i = 0; i < p.size(); ++i) {

@@ -117,6 +117,7 @@ TEST(Species, ListCountByTypeIsTheArraysCount) {
   System s = testing_support::sheared(1024, 4.0, 0.86, 2e-3, 20);
   const Species sp = species_of(s.particles);
   ASSERT_TRUE(sp.on);
+  s.nlist = NeighborList(s.nlist.skin(), default_margin(4.0)); // (its first build: two levels)
   s.nlist.build(s.particles, s.box, s.heun.box_strain_at(s.step));
   Particles p = s.particles;
   std::uint64_t z = 12345;

@@ -35,7 +35,8 @@ struct Outcome {
 // alpha = 0.01, pure shear of alpha = 1; 9000 particles) with the list's margin (0: one level).
 Outcome run(int variant, double margin, int threads, std::size_t block = 0) {
   System s = testing_support::step_variant(variant, 1e-3);
-  s.nlist = NeighborList(s.nlist.skin(), margin); // unbuilt: the first step builds
+  for (int k = 0; k < 600; ++k) s.advance(nullptr); // past the random start's fastest motion
+  s.nlist = NeighborList(s.nlist.skin(), margin);   // unbuilt: the first step builds
   s.set_threads(threads);
   if (block > 0) s.heun.set_blocks(0, block);
   Outcome o;
@@ -121,7 +122,7 @@ TEST(TwoLevelList, SameBitsAsOneLevel) {
       const std::string at = "variant " + std::to_string(variant) + ", " + std::to_string(threads) +
                              " threads, block " + std::to_string(block);
       EXPECT_EQ(one.refilters, 0u) << at;
-      EXPECT_GT(two.refilters, 5u) << at; // filtered again many times inside the run
+      EXPECT_GE(two.refilters, 3u) << at; // filtered again inside the run
       EXPECT_GT(one.builds, 1u) << at;
       EXPECT_EQ(two.builds, one.builds) << at;
       EXPECT_TRUE(testing_support::same_bits(two.x, one.x)) << at;
@@ -157,8 +158,9 @@ TEST(TwoLevelList, ActivePairsAreTheCandidatesWithinTheMargin) {
 TEST(TwoLevelList, NoContactOutsideTheActivePairs) {
   for (double alpha : {0.0, 4.0}) {
     // fast shear, so that the active pairs expire every few steps
+    // candidates that last (skin 0.5) and active pairs that expire every few steps
     System s = testing_support::sheared(500, alpha, alpha > 0 ? 0.90 : 0.86, 2e-2, 50);
-    s.nlist = NeighborList(s.nlist.skin(), 0.005);
+    s.nlist = NeighborList(0.5, 0.005);
     std::uint64_t refilters = 0;
     std::size_t contacts = 0;
     for (int k = 0; k < 300; ++k) {
@@ -173,7 +175,7 @@ TEST(TwoLevelList, NoContactOutsideTheActivePairs) {
         ASSERT_TRUE(active.count(ij))
             << "step " << k << ": contact " << ij.first << " " << ij.second << " not active";
     }
-    EXPECT_GT(refilters, 10u) << alpha;
+    EXPECT_GT(refilters, 5u) << alpha;
     EXPECT_GT(s.nlist.margin(), 0.005) << alpha; // widened: the active pairs expired fast
     EXPECT_GT(contacts, 300u * 400u) << alpha;
   }
@@ -264,32 +266,61 @@ TEST(TwoLevelList, FilterSameOnEveryThreadCount) {
 // candidates within the new margin.
 TEST(TwoLevelList, MarginFollowsHowLongTheActivePairsLast) {
   System s = testing_support::sheared(600, 0.0, 0.84, 1e-3, 300);
-  NeighborList nl(s.nlist.skin(), 0.01); // disks: skin 0.2
   const double g = s.heun.box_strain_at(s.step);
   Particles p = s.particles;
-  nl.build(p, s.box, g);
-  double shift = 0.0;
   auto move = [&](double dx) { // every particle along x: eps_i = the distance moved
-    shift += dx;
     for (std::size_t i = 0; i < p.size(); ++i) p.x[i] += dx;
   };
-  for (double m : {0.02, 0.04, 0.08, 0.1}) { // each filtering one test after the last
+  NeighborList nl(0.4, 0.01); // candidates that outlast every step below
+  nl.build(p, s.box, g);
+  for (double m : {0.02, 0.04, 0.08}) { // each filtering one test after the last
     move(0.51 * nl.margin());
     EXPECT_FALSE(nl.update(p, s.box, g, true)) << m;
     EXPECT_DOUBLE_EQ(nl.margin(), m);
     expect_active_are_within(nl, p, s.box, 1e-9);
   }
-  EXPECT_EQ(nl.refilters(), 4u);
-  EXPECT_EQ(nl.builds(), 1u);
-  move(0.1 - shift + 1e-3); // past the candidates' skin / 2: rebuilt, the margin kept
-  EXPECT_TRUE(nl.update(p, s.box, g, true));
-  EXPECT_DOUBLE_EQ(nl.margin(), 0.1);
   for (std::uint64_t k = 0; k <= NeighborList::kLongLife; ++k)
     EXPECT_FALSE(nl.update(p, s.box, g, true));
-  EXPECT_EQ(nl.refilters(), 4u);
-  move(0.051); // the active pairs expire after a long life: the margin halved
+  EXPECT_EQ(nl.refilters(), 3u);
+  move(0.51 * nl.margin()); // the active pairs expire after a long life: the margin halved
   EXPECT_FALSE(nl.update(p, s.box, g, true));
-  EXPECT_EQ(nl.refilters(), 5u);
-  EXPECT_DOUBLE_EQ(nl.margin(), 0.05);
+  EXPECT_EQ(nl.refilters(), 4u);
+  EXPECT_DOUBLE_EQ(nl.margin(), 0.04);
+  EXPECT_EQ(nl.builds(), 1u);
+  expect_active_are_within(nl, p, s.box, 1e-9);
+  NeighborList capped(0.2, 0.08); // doubled, but not past skin / 2
+  capped.build(p, s.box, g);
+  move(0.041);
+  EXPECT_FALSE(capped.update(p, s.box, g, true));
+  EXPECT_DOUBLE_EQ(capped.margin(), 0.1);
+}
+
+// While the candidates themselves expire within kShortLife tests, a build leaves the list in
+// one level (split() false: the candidates are the pairs, one test); a build after a longer
+// life splits it again.
+TEST(TwoLevelList, OneLevelWhileTheCandidatesExpireFast) {
+  System s = testing_support::sheared(600, 0.0, 0.84, 1e-3, 300);
+  NeighborList nl(s.nlist.skin(), 0.01); // disks: skin 0.2
+  const double g = s.heun.box_strain_at(s.step);
+  Particles p = s.particles;
+  nl.build(p, s.box, g);
+  EXPECT_TRUE(nl.split());
+  EXPECT_LT(nl.pairs(), nl.candidate_pairs());
+  auto move = [&](double dx) {
+    for (std::size_t i = 0; i < p.size(); ++i) p.x[i] += dx;
+  };
+  move(0.11); // past skin / 2 at the first test: rebuilt after a short life
+  EXPECT_TRUE(nl.update(p, s.box, g, true));
+  EXPECT_FALSE(nl.split());
+  EXPECT_EQ(nl.pairs(), nl.candidate_pairs());
+  EXPECT_EQ(nl.nbr(), nl.state().nbr);
+  EXPECT_FALSE(nl.move_test(p, s.box, g).active);
+  for (std::uint64_t k = 0; k < NeighborList::kShortLife; ++k)
+    EXPECT_FALSE(nl.update(p, s.box, g, true));
+  EXPECT_EQ(nl.refilters(), 0u);
+  move(0.11); // rebuilt after a long life: split again
+  EXPECT_TRUE(nl.update(p, s.box, g, true));
+  EXPECT_TRUE(nl.split());
+  EXPECT_LT(nl.pairs(), nl.candidate_pairs());
   expect_active_are_within(nl, p, s.box, 1e-9);
 }
