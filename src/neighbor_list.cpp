@@ -332,7 +332,8 @@ void NeighborList::build(const Particles& p, const Box& box, double gamma_total)
   const bool short_life = builds_ > 0 && build_tests_ < kShortLife;
   build_candidates(p, box, gamma_total);
   build_tests_ = 0;
-  dormant_ = short_life;
+  if (!keep_split_) dormant_ = short_life;
+  keep_split_ = false;
   if (split())
     filter(p, box, gamma_total, false);
   else

@@ -134,7 +134,12 @@ public:
   // Largest centre-centre distance at which two particles can be listed (two levels: be
   // candidates).
   double list_range(const Particles& p) const { return range_with(p, skin_); }
-  void invalidate() { built_ = false; }
+  // The next update rebuilds (a renumbering): in the levels in use now, since that build says
+  // nothing of how fast the candidates expire.
+  void invalidate() {
+    built_ = false;
+    keep_split_ = true;
+  }
 
   // Everything that decides future rebuilds and the pair order, for exact checkpoints.
   struct State {
@@ -207,6 +212,7 @@ private:
   std::uint64_t tests_ = 0;  // update_counted calls since the last filtering
   std::uint64_t build_tests_ = 0; // and since the last build
   bool dormant_ = false;          // see split()
+  bool keep_split_ = false;       // invalidate(): the next build keeps dormant_
   bool filtered_ = false; // false: the active pairs mirror the candidates
   // a bound on max_i eps_i against the candidates at the last filtering (sheared box; infinity:
   // none), which makes MoveTest::candidates_pass

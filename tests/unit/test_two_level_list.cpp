@@ -324,3 +324,24 @@ TEST(TwoLevelList, OneLevelWhileTheCandidatesExpireFast) {
   EXPECT_LT(nl.pairs(), nl.candidate_pairs());
   expect_active_are_within(nl, p, s.box, 1e-9);
 }
+
+// A renumbering (System::reorder) invalidates the list right after a build: the build that
+// follows keeps the levels in use, split or not, instead of reading it as a short life.
+TEST(TwoLevelList, RenumberingKeepsTheLevels) {
+  System s = testing_support::sheared(600, 0.0, 0.84, 1e-3, 300);
+  const double g = s.heun.box_strain_at(s.step);
+  NeighborList nl(s.nlist.skin(), 0.01);
+  nl.build(s.particles, s.box, g);
+  ASSERT_TRUE(nl.split());
+  nl.invalidate();
+  EXPECT_TRUE(nl.update(s.particles, s.box, g, true));
+  EXPECT_TRUE(nl.split());
+  nl.invalidate(); // twice in a row (right after a build: not read as a short life)
+  EXPECT_TRUE(nl.update(s.particles, s.box, g, true));
+  EXPECT_TRUE(nl.split());
+  EXPECT_TRUE(nl.update(s.particles, s.box, g + 1.0, true)); // a short life: one level
+  EXPECT_FALSE(nl.split());
+  nl.invalidate();
+  EXPECT_TRUE(nl.update(s.particles, s.box, g + 1.0, true));
+  EXPECT_FALSE(nl.split());
+}
