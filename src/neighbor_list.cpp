@@ -175,6 +175,15 @@ double sqrt_bound(double t) {
   const auto up = [](double v) {
     return std::bit_cast<double>(std::bit_cast<std::uint64_t>(v) + 1);
   };
+  // Nearly always the bound is t^2 or one of its neighbours: three independent square roots
+  // (no chain of them), then the search below only if none of the three decides.
+  if (q > 0.0) {
+    const double below = down(q), above = up(q);
+    const bool b = std::sqrt(below) >= t, at = std::sqrt(q) >= t, a = std::sqrt(above) >= t;
+    if (!b && at) return q;
+    if (!b && !at && a) return above;
+    q = b ? below : above;
+  }
   while (q > 0.0 && std::sqrt(q) >= t) q = down(q);
   while (std::sqrt(q) < t) q = up(q);
   return q;
