@@ -21,8 +21,9 @@
 // those whose distance was below d_ij + margin when they were last filtered from the
 // candidates. The forces read the active pairs only (start, nbr, first, pairs). The same
 // argument with margin for skin and the displacements since the filtering keeps every
-// candidate that is not active out of contact, so both tests are counted at every evaluation;
-// a failed candidate test rebuilds both levels (at the same steps as one level would: the
+// candidate that is not active out of contact, so both tests are made at every evaluation (in
+// one count, or the active one alone while a bound shows the candidates' to pass with it:
+// MoveTest::candidates_pass); a failed candidate test rebuilds both levels (at the same steps as one level would: the
 // pair order, and so every sum, is that of the candidates), a failed active test filters
 // again (O(pairs), no cells). A pair out of contact adds exact zeros to every sum (a sum that
 // starts at +0 never becomes -0, and x + (+-0) = x), so the forces, the stress and the
@@ -112,11 +113,11 @@ public:
   std::size_t candidate_pairs() const { return nbr_.size(); }
   bool two_level() const { return margin_ > 0.0; }
   // Two levels in use now: not while the candidates themselves last fewer than kShortLife
-  // tests (a random start, fast compression), when a filtering per build would cost more than
+  // tests (a random start, a fast deformation), when a filtering per build would cost more than
   // the pairs it leaves out; from a build after a longer life on, they are split again.
   bool split() const { return two_level() && !dormant_; }
-  // The margin of the active pairs now. It adapts to how fast they expire (filter_margin): from
-  // the constructor's, doubled after an active level that lasted fewer than kShortLife tests,
+  // The margin of the active pairs now. It adapts to how fast they expire (at each refilter):
+  // from the constructor's, doubled after an active level that lasted fewer than kShortLife tests,
   // up to skin / 2, and halved back after one that lasted more than kLongLife. A filtering
   // costs about as much as a few evaluations, so fast motion (a random start, high rates) must
   // not filter every few steps. Speed alone: no bit depends on it.
