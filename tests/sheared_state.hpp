@@ -3,6 +3,8 @@
 #include "shearjam/init.hpp"
 #include "shearjam/simulation.hpp"
 
+#include <vector>
+
 namespace testing_support {
 
 // N particles at (alpha, phi) sheared at `rate` for `steps` Heun steps from the random start.
@@ -48,6 +50,21 @@ inline shearjam::System step_variant(int variant, double rate) {
   if (variant < 3)
     return sheared(9000, alpha[variant], variant == 0 ? 0.84 : 0.90, rate, 0, 0.4995);
   return pure_sheared(9000, 1.0, 0.85);
+}
+
+// Advances s by `steps` Heun steps, sampling every `every`-th (the last of each stretch);
+// returns the samples.
+inline std::vector<shearjam::Sample> advance_sampled(shearjam::System& s, int steps, int every) {
+  std::vector<shearjam::Sample> out;
+  for (int k = 0; k < steps; ++k) {
+    if (k % every == every - 1) {
+      out.emplace_back();
+      s.advance(&out.back());
+    } else {
+      s.advance(nullptr);
+    }
+  }
+  return out;
 }
 
 } // namespace testing_support

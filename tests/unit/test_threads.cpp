@@ -36,14 +36,7 @@ Outcome run_on(int threads, double alpha, double phi, bool pure = false) {
                   : testing_support::sheared(9000, alpha, phi, 1e-3, 0, 0.4995);
   s.set_threads(threads);
   Outcome o;
-  for (int k = 0; k < 400; ++k) {
-    if (k % 100 == 99) {
-      o.samples.emplace_back();
-      s.advance(&o.samples.back());
-    } else {
-      s.advance(nullptr);
-    }
-  }
+  o.samples = testing_support::advance_sampled(s, 400, 100);
   o.x = s.particles.x;
   o.y = s.particles.y;
   o.theta = s.particles.theta;

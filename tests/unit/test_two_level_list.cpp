@@ -40,14 +40,7 @@ Outcome run(int variant, double margin, int threads, std::size_t block = 0) {
   s.set_threads(threads);
   if (block > 0) s.heun.set_blocks(0, block);
   Outcome o;
-  for (int k = 0; k < 400; ++k) {
-    if (k % 100 == 99) {
-      o.samples.emplace_back();
-      s.advance(&o.samples.back());
-    } else {
-      s.advance(nullptr);
-    }
-  }
+  o.samples = testing_support::advance_sampled(s, 400, 100);
   o.x = s.particles.x, o.y = s.particles.y, o.theta = s.particles.theta;
   o.builds = s.nlist.builds();
   o.refilters = s.nlist.refilters();
