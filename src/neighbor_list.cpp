@@ -192,20 +192,21 @@ double sqrt_bound(double t) {
 void NeighborList::level_test(const Particles& p, const Box& box, double gamma_total,
                               const Level& l, bool& ok, double& lx, double& ly, double& dg,
                               double& thresh, double& sq_bound) const {
-  if (box.Lx == l.Lx_ref && box.Ly == l.Ly_ref) {
+  const Reference& r = l.ref;
+  if (box.Lx == r.Lx && box.Ly == r.Ly) {
     lx = ly = 1.0;
-    dg = gamma_total - l.gamma_ref;
+    dg = gamma_total - r.gamma;
     // Valid when 2 max_i eps_i + |dgamma| (dmax + skin) < skin, i.e. every eps_i below the
     // threshold.
     thresh = 0.5 * (l.skin - std::abs(dg) * (dmax_ + l.skin));
   } else {
-    lx = box.Lx / l.Lx_ref, ly = box.Ly / l.Ly_ref, dg = 0.0;
+    lx = box.Lx / r.Lx, ly = box.Ly / r.Ly, dg = 0.0;
     const double shrink =
         lx == ly ? std::max(0.0, 1.0 - lx) : std::max(std::abs(lx - 1.0), std::abs(ly - 1.0));
     // constant for the particles: once per build
-    if (!(*l.range > 0.0)) *l.range = range_with(p, l.skin);
+    if (!(r.range > 0.0)) r.range = range_with(p, l.skin);
     // Valid when shrink range / lambda_min + 2 max_i eps_i < skin, i.e. every eps_i below:
-    thresh = 0.5 * (l.skin - shrink * *l.range / std::min(lx, ly));
+    thresh = 0.5 * (l.skin - shrink * r.range / std::min(lx, ly));
   }
   ok = thresh > 0.0;
   sq_bound = sqrt_bound(thresh);
@@ -215,11 +216,11 @@ NeighborList::MoveTest NeighborList::move_test(const Particles& p, const Box& bo
                                                double gamma_total) const {
   MoveTest t{false, 1.0, 1.0, 0.0, 0.0};
   if (!built_) return t; // nothing to count against: rebuild
-  level_test(p, box, gamma_total, {skin_, gamma_ref_, Lx_ref_, Ly_ref_, &range_}, t.ok, t.lx,
+  level_test(p, box, gamma_total, {skin_, cand_}, t.ok, t.lx,
              t.ly, t.dg, t.thresh, t.sq_bound);
   if (!split()) return t;
   bool a_ok = false;
-  level_test(p, box, gamma_total, {margin_a_, gamma_a_, Lx_a_, Ly_a_, &range_a_}, a_ok, t.a_lx,
+  level_test(p, box, gamma_total, {margin_a_, act_}, a_ok, t.a_lx,
              t.a_ly, t.a_dg, t.a_thresh, t.a_sq_bound);
   t.active = true;
   // mirrored candidates: no active state to count against, so the count fails and filters
@@ -243,28 +244,28 @@ std::int64_t NeighborList::count_moved(const MoveTest& t, const Particles& p, st
                                        std::size_t e) const {
   if (t.active && t.candidates_pass) { // the active count alone
     if (t.disks)
-      return count_over_disks(b, e, t.a_lx, t.a_ly, t.a_dg, t.a_sq_bound, p, xa_.data(),
-                              ya_.data());
+      return count_over_disks(b, e, t.a_lx, t.a_ly, t.a_dg, t.a_sq_bound, p, act_.x.data(),
+                              act_.y.data());
     return t.species ? count_over<true>(b, e, t.a_lx, t.a_ly, t.a_dg, t.a_thresh, p, t.a_of,
-                                        xa_.data(), ya_.data(), tha_.data())
+                                        act_.x.data(), act_.y.data(), act_.th.data())
                      : count_over<false>(b, e, t.a_lx, t.a_ly, t.a_dg, t.a_thresh, p, t.a_of,
-                                         xa_.data(), ya_.data(), tha_.data());
+                                         act_.x.data(), act_.y.data(), act_.th.data());
   }
   if (t.active) {
     if (t.disks)
-      return count_over_disks_both(b, e, t, p, xr_.data(), yr_.data(), xa_.data(), ya_.data());
-    return t.species ? count_over_both<true>(b, e, t, p, xr_.data(), yr_.data(), thr_.data(),
-                                             xa_.data(), ya_.data(), tha_.data())
-                     : count_over_both<false>(b, e, t, p, xr_.data(), yr_.data(), thr_.data(),
-                                              xa_.data(), ya_.data(), tha_.data());
+      return count_over_disks_both(b, e, t, p, cand_.x.data(), cand_.y.data(), act_.x.data(), act_.y.data());
+    return t.species ? count_over_both<true>(b, e, t, p, cand_.x.data(), cand_.y.data(), cand_.th.data(),
+                                             act_.x.data(), act_.y.data(), act_.th.data())
+                     : count_over_both<false>(b, e, t, p, cand_.x.data(), cand_.y.data(), cand_.th.data(),
+                                              act_.x.data(), act_.y.data(), act_.th.data());
   }
   // disks: a_i (...) = 0 exactly for finite angles, so the same count without reading them
   if (t.disks)
-    return count_over_disks(b, e, t.lx, t.ly, t.dg, t.sq_bound, p, xr_.data(), yr_.data());
-  return t.species ? count_over<true>(b, e, t.lx, t.ly, t.dg, t.thresh, p, t.a_of, xr_.data(),
-                                     yr_.data(), thr_.data())
-                   : count_over<false>(b, e, t.lx, t.ly, t.dg, t.thresh, p, t.a_of, xr_.data(),
-                                      yr_.data(), thr_.data());
+    return count_over_disks(b, e, t.lx, t.ly, t.dg, t.sq_bound, p, cand_.x.data(), cand_.y.data());
+  return t.species ? count_over<true>(b, e, t.lx, t.ly, t.dg, t.thresh, p, t.a_of, cand_.x.data(),
+                                     cand_.y.data(), cand_.th.data())
+                   : count_over<false>(b, e, t.lx, t.ly, t.dg, t.thresh, p, t.a_of, cand_.x.data(),
+                                      cand_.y.data(), cand_.th.data());
 }
 
 bool NeighborList::update(const Particles& p, const Box& box, double gamma_total, bool disks) {
@@ -314,13 +315,25 @@ void NeighborList::on_wrap(std::size_t i, double ny, double nx, const Box& box,
   // The particle moved by S = (-ny gamma Ly - nx Lx, -ny Ly). Shift the reference by S mapped
   // back through the affine deformation since the build (shear dgamma, box sides L_ref -> L) so
   // the non-affine displacement is unchanged. (For shear, L_ref is the box's L.)
-  const double dg = gamma_total - gamma_ref_, Lx = Lx_ref_, Ly = Ly_ref_;
-  yr_[i] -= ny * Ly;
-  xr_[i] += -ny * box.gamma * Ly - nx * Lx + dg * ny * Ly;
-  if (!filtered_) return;
-  const double dga = gamma_total - gamma_a_;
-  ya_[i] -= ny * Ly_a_;
-  xa_[i] += -ny * box.gamma * Ly_a_ - nx * Lx_a_ + dga * ny * Ly_a_;
+  cand_.wrap(i, ny, nx, box, gamma_total);
+  if (filtered_) act_.wrap(i, ny, nx, box, gamma_total);
+}
+
+void NeighborList::Reference::wrap(std::size_t i, double ny, double nx, const Box& box,
+                                   double gamma_total) {
+  const double dg = gamma_total - gamma;
+  y[i] -= ny * Ly;
+  x[i] += -ny * box.gamma * Ly - nx * Lx + dg * ny * Ly;
+}
+
+void NeighborList::Reference::take(const Particles& p, const Box& box, double gamma_total) {
+  gamma = gamma_total;
+  Lx = box.Lx;
+  Ly = box.Ly;
+  range = -1.0;
+  x = p.x;
+  y = p.y;
+  th = p.theta;
 }
 
 void NeighborList::fill_first() {
@@ -358,9 +371,9 @@ void NeighborList::refilter(const Particles& p, const Box& box, double gamma_tot
     margin_a_ = std::max(0.5 * margin_a_, margin_);
   filter(p, box, gamma_total, true);
   // the candidates' largest eps_i now (sheared: MoveTest::candidates_pass), else no bound
-  const bool sheared = box.Lx == Lx_ref_ && box.Ly == Ly_ref_;
-  eps_at_filter_ = sheared ? max_moved(p, gamma_total - gamma_ref_, xr_.data(), yr_.data(),
-                                       thr_.data())
+  const bool sheared = box.Lx == cand_.Lx && box.Ly == cand_.Ly;
+  eps_at_filter_ = sheared ? max_moved(p, gamma_total - cand_.gamma, cand_.x.data(), cand_.y.data(),
+                                       cand_.th.data())
                            : std::numeric_limits<double>::infinity();
 }
 
@@ -371,13 +384,7 @@ void NeighborList::filter(const Particles& p, const Box& box, double gamma_total
   filtered_ = true;
   tests_ = 0;
   eps_at_filter_ = 0.0; // (at a build; refilter sets it)
-  gamma_a_ = gamma_total;
-  Lx_a_ = box.Lx;
-  Ly_a_ = box.Ly;
-  range_a_ = -1.0;
-  xa_ = p.x;
-  ya_ = p.y;
-  tha_ = p.theta;
+  act_.take(p, box, gamma_total);
   if (turn_directions) { // (at a build: the directions it just took)
     ux_.resize(n);
     uy_.resize(n);
@@ -424,9 +431,7 @@ void NeighborList::mirror_candidates() {
   if (two_level()) {
     start_a_ = start_;
     nbr_a_ = nbr_;
-    xa_ = xr_; // (counted against, never passing: move_test)
-    ya_ = yr_;
-    tha_ = thr_;
+    act_ = cand_; // (counted against, never passing: move_test)
   }
   fill_first();
 }
@@ -435,13 +440,7 @@ void NeighborList::build_candidates(const Particles& p, const Box& box, double g
   const std::size_t n = p.size();
   built_ = true;
   ++builds_;
-  gamma_ref_ = gamma_total;
-  Lx_ref_ = box.Lx;
-  Ly_ref_ = box.Ly;
-  range_ = -1.0;
-  xr_ = p.x;
-  yr_ = p.y;
-  thr_ = p.theta;
+  cand_.take(p, box, gamma_total);
   ux_.resize(n);
   uy_.resize(n);
   sin_cos_array(p.theta.data(), uy_.data(), ux_.data(), n);

@@ -152,31 +152,42 @@ public:
     double Lx_ref = 0.0, Ly_ref = 0.0; // box sides at the build
   };
   State state() const {
-    return {built_, builds_, gamma_ref_, dmax_, xr_, yr_, thr_, start_, nbr_, Lx_ref_, Ly_ref_};
+    return {built_,  builds_, cand_.gamma, dmax_,    cand_.x,
+            cand_.y, cand_.th, start_,     nbr_,     cand_.Lx, cand_.Ly};
   }
   // Restores a saved state (the candidates; the active pairs are filtered again at the next
   // test, which no bit depends on); the particle count must match the arrays.
   void restore(State s) {
     built_ = s.built;
     builds_ = s.builds;
-    gamma_ref_ = s.gamma_ref;
+    cand_.gamma = s.gamma_ref;
     dmax_ = s.dmax;
-    xr_ = std::move(s.xr);
-    yr_ = std::move(s.yr);
-    thr_ = std::move(s.thr);
+    cand_.x = std::move(s.xr);
+    cand_.y = std::move(s.yr);
+    cand_.th = std::move(s.thr);
     start_ = std::move(s.start);
     nbr_ = std::move(s.nbr);
-    Lx_ref_ = s.Lx_ref;
-    Ly_ref_ = s.Ly_ref;
-    range_ = -1.0;
+    cand_.Lx = s.Lx_ref;
+    cand_.Ly = s.Ly_ref;
+    cand_.range = -1.0;
     mirror_candidates();
   }
 
 private:
-  // One level's test: the skin, the strain and box sides at its build, its range (cached).
+  // A level's reference state: the particles, the strain and the box sides when it was built
+  // (candidates) or filtered (active pairs), and its range (range_with its skin; cached).
+  struct Reference {
+    double gamma = 0.0, Lx = 0.0, Ly = 0.0;
+    mutable double range = -1.0;
+    Doubles x, y, th;
+    void take(const Particles& p, const Box& box, double gamma_total);
+    // on_wrap's shift of particle i's reference
+    void wrap(std::size_t i, double ny, double nx, const Box& box, double gamma_total);
+  };
+  // One level's test: its skin and reference state.
   struct Level {
-    double skin, gamma_ref, Lx_ref, Ly_ref;
-    double* range;
+    double skin;
+    const Reference& ref;
   };
   double range_with(const Particles& p, double skin) const;
   void level_test(const Particles& p, const Box& box, double gamma_total, const Level& l,
@@ -200,11 +211,8 @@ private:
   int threads_ = 1;
   bool built_ = false;
   std::uint64_t builds_ = 0;
-  double gamma_ref_ = 0.0;
-  double Lx_ref_ = 0.0, Ly_ref_ = 0.0; // box sides at build
-  mutable double range_ = -1.0;        // list_range of the particles, cached by scaled_test
-  double dmax_ = 0.0;                  // largest R_i + R_j
-  Doubles xr_, yr_, thr_;  // reference state at build
+  Reference cand_;      // the candidates' (the one level's)
+  double dmax_ = 0.0;   // largest R_i + R_j
   std::vector<std::int32_t> start_, nbr_;
   std::vector<std::int32_t> first_; // derived from start() (not checkpointed)
   std::uint64_t generation_ = 0;    // derived (not checkpointed)
@@ -219,9 +227,7 @@ private:
   // none), which makes MoveTest::candidates_pass
   double eps_at_filter_ = 0.0;
   std::uint64_t refilters_ = 0;
-  double gamma_a_ = 0.0, Lx_a_ = 0.0, Ly_a_ = 0.0;
-  mutable double range_a_ = -1.0;
-  Doubles xa_, ya_, tha_;
+  Reference act_; // the active pairs'
   std::vector<std::int32_t> start_a_, nbr_a_;
   std::vector<std::uint8_t> keep_; // filter scratch: whether each candidate stays
   // cell-list scratch (kept to avoid allocation on rebuild)
