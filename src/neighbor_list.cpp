@@ -216,12 +216,12 @@ NeighborList::MoveTest NeighborList::move_test(const Particles& p, const Box& bo
                                                double gamma_total) const {
   MoveTest t{false, 1.0, 1.0, 0.0, 0.0};
   if (!built_) return t; // nothing to count against: rebuild
-  level_test(p, box, gamma_total, {skin_, cand_}, t.ok, t.lx,
-             t.ly, t.dg, t.thresh, t.sq_bound);
+  level_test(p, box, gamma_total, {skin_, cand_}, t.ok, t.lx, t.ly, t.dg, t.thresh,
+             t.sq_bound);
   if (!split()) return t;
   bool a_ok = false;
-  level_test(p, box, gamma_total, {margin_a_, act_}, a_ok, t.a_lx,
-             t.a_ly, t.a_dg, t.a_thresh, t.a_sq_bound);
+  level_test(p, box, gamma_total, {margin_a_, act_}, a_ok, t.a_lx, t.a_ly, t.a_dg,
+             t.a_thresh, t.a_sq_bound);
   t.active = true;
   // mirrored candidates: no active state to count against, so the count fails and filters
   if (!filtered_) t.a_thresh = t.a_sq_bound = 0.0;
@@ -240,32 +240,29 @@ NeighborList::MoveTest NeighborList::move_test(const Particles& p, const Box& bo
   return t;
 }
 
+std::int64_t NeighborList::count_level(const MoveTest& t, const Reference& r, double lx,
+                                       double ly, double dg, double thresh, double sq_bound,
+                                       const Particles& p, std::size_t b, std::size_t e) const {
+  // disks: a_i (...) = 0 exactly for finite angles, so the same count without reading them
+  if (t.disks) return count_over_disks(b, e, lx, ly, dg, sq_bound, p, r.x.data(), r.y.data());
+  return t.species ? count_over<true>(b, e, lx, ly, dg, thresh, p, t.a_of, r.x.data(),
+                                      r.y.data(), r.th.data())
+                   : count_over<false>(b, e, lx, ly, dg, thresh, p, t.a_of, r.x.data(),
+                                       r.y.data(), r.th.data());
+}
+
 std::int64_t NeighborList::count_moved(const MoveTest& t, const Particles& p, std::size_t b,
                                        std::size_t e) const {
-  if (t.active && t.candidates_pass) { // the active count alone
-    if (t.disks)
-      return count_over_disks(b, e, t.a_lx, t.a_ly, t.a_dg, t.a_sq_bound, p, act_.x.data(),
-                              act_.y.data());
-    return t.species ? count_over<true>(b, e, t.a_lx, t.a_ly, t.a_dg, t.a_thresh, p, t.a_of,
-                                        act_.x.data(), act_.y.data(), act_.th.data())
-                     : count_over<false>(b, e, t.a_lx, t.a_ly, t.a_dg, t.a_thresh, p, t.a_of,
-                                         act_.x.data(), act_.y.data(), act_.th.data());
-  }
-  if (t.active) {
-    if (t.disks)
-      return count_over_disks_both(b, e, t, p, cand_.x.data(), cand_.y.data(), act_.x.data(), act_.y.data());
-    return t.species ? count_over_both<true>(b, e, t, p, cand_.x.data(), cand_.y.data(), cand_.th.data(),
-                                             act_.x.data(), act_.y.data(), act_.th.data())
-                     : count_over_both<false>(b, e, t, p, cand_.x.data(), cand_.y.data(), cand_.th.data(),
-                                              act_.x.data(), act_.y.data(), act_.th.data());
-  }
-  // disks: a_i (...) = 0 exactly for finite angles, so the same count without reading them
-  if (t.disks)
-    return count_over_disks(b, e, t.lx, t.ly, t.dg, t.sq_bound, p, cand_.x.data(), cand_.y.data());
-  return t.species ? count_over<true>(b, e, t.lx, t.ly, t.dg, t.thresh, p, t.a_of, cand_.x.data(),
-                                     cand_.y.data(), cand_.th.data())
-                   : count_over<false>(b, e, t.lx, t.ly, t.dg, t.thresh, p, t.a_of, cand_.x.data(),
-                                      cand_.y.data(), cand_.th.data());
+  if (t.active && t.candidates_pass) // the active count alone
+    return count_level(t, act_, t.a_lx, t.a_ly, t.a_dg, t.a_thresh, t.a_sq_bound,
+                       p, b, e);
+  if (!t.active) // one level's count
+    return count_level(t, cand_, t.lx, t.ly, t.dg, t.thresh, t.sq_bound, p, b, e);
+  const double *xr = cand_.x.data(), *yr = cand_.y.data(), *thr = cand_.th.data();
+  const double *xa = act_.x.data(), *ya = act_.y.data(), *tha = act_.th.data();
+  if (t.disks) return count_over_disks_both(b, e, t, p, xr, yr, xa, ya);
+  return t.species ? count_over_both<true>(b, e, t, p, xr, yr, thr, xa, ya, tha)
+                   : count_over_both<false>(b, e, t, p, xr, yr, thr, xa, ya, tha);
 }
 
 bool NeighborList::update(const Particles& p, const Box& box, double gamma_total, bool disks) {

@@ -17,17 +17,17 @@
 // max(|lambda_x - 1|, |lambda_y - 1|) otherwise; a pair that can touch now had
 // |D_ref| <= range / lambda_min, and the spines turned by a_i |dtheta_i|.
 //
-// Two levels (margin > 0): the pairs above, the candidates, and among them the active pairs,
-// those whose distance was below d_ij + margin when they were last filtered from the
-// candidates. The forces read the active pairs only (start, nbr, first, pairs). The same
-// argument with margin for skin and the displacements since the filtering keeps every
-// candidate that is not active out of contact, so both tests are made at every evaluation (in
-// one count, or the active one alone while a bound shows the candidates' to pass with it:
-// MoveTest::candidates_pass); a failed candidate test rebuilds both levels (at the same steps as one level would: the
-// pair order, and so every sum, is that of the candidates), a failed active test filters
-// again (O(pairs), no cells). A pair out of contact adds exact zeros to every sum (a sum that
-// starts at +0 never becomes -0, and x + (+-0) = x), so the forces, the stress and the
-// contacts have the same bits with either level: the margin changes the speed alone.
+// Two levels (margin > 0): the pairs above, the candidates, and among them the active pairs, those
+// whose distance was below d_ij + margin when they were last filtered from the candidates. The
+// forces read the active pairs only (start, nbr, first, pairs). The same argument with margin for
+// skin and the displacements since the filtering keeps every candidate that is not active out of
+// contact, so both tests are made at every evaluation (in one count, or the active one alone while
+// a bound shows the candidates' to pass with it: MoveTest::candidates_pass); a failed candidate
+// test rebuilds both levels (at the same steps as one level would: the pair order, and so every
+// sum, is that of the candidates), a failed active test filters again (O(pairs), no cells). A pair
+// out of contact adds exact zeros to every sum (a sum that starts at +0 never becomes -0, and x +
+// (+-0) = x), so the forces, the stress and the contacts have the same bits with either level: the
+// margin changes the speed alone.
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -201,6 +201,10 @@ private:
   // (refilter: counted in refilters(); filter: turn_directions = false reuses the build's).
   void refilter(const Particles& p, const Box& box, double gamma_total);
   void filter(const Particles& p, const Box& box, double gamma_total, bool turn_directions);
+  // One level's count over [b, e) with its test's fields (lx, ly, dg, thresh, sq_bound).
+  std::int64_t count_level(const MoveTest& t, const Reference& r, double lx, double ly,
+                           double dg, double thresh, double sq_bound, const Particles& p,
+                           std::size_t b, std::size_t e) const;
   // The candidates' count alone (one level's), over every particle.
   std::int64_t count_candidates(const MoveTest& t, const Particles& p) const;
   // Until the next filtering, the active pairs are all the candidates (valid with any
