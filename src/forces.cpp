@@ -39,10 +39,19 @@ LoopView loop_view(const Particles& p, const Box& box, const NeighborList& nl, F
 SHEARJAM_MULTIVERSION void disk_forces_blocked(const Particles& p, const Box& box,
                                                const NeighborList& nl, ForceField& f,
                                                ForceTotals& tot) {
+  const std::size_t n = p.size();
   PackedDisk* __restrict pk = f.disk_pack.data();
-  detail::pack_disks(0, p.size(), p.x.data(), p.y.data(), detail::radius_column(p, f.species), pk);
+  detail::pack_disks(0, n, p.x.data(), p.y.data(), detail::radius_column(p, f.species), pk);
+  auto* __restrict s = reinterpret_cast<detail::V2*>(f.pair_sums.data());
+  std::fill(s, s + n, detail::V2{0.0, 0.0});
   detail::disk_scatter_range(nl.pairs(), nl.first().data(), nl.nbr().data(), pk, box.image(),
-                             f.fx.data(), f.fy.data(), tot);
+                                s, tot);
+  double* __restrict fx = f.fx.data();
+  double* __restrict fy = f.fy.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    fx[i] = s[i][0];
+    fy[i] = s[i][1];
+  }
 }
 
 // Disks, sampled evaluations: forces plus stress, energy, contact counts and records. The
@@ -101,11 +110,22 @@ SHEARJAM_MULTIVERSION void disk_loop(const Particles& p, const Box& box, const N
 SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles& p, const Box& box,
                                               const NeighborList& nl, ForceField& f,
                                               ForceTotals& tot) {
+  const std::size_t n = p.size();
   PackedParticle* __restrict pk = f.pack.data();
-  detail::pack_rods(0, p.size(), p.x.data(), p.y.data(), f.ux.data(), f.uy.data(),
+  detail::pack_rods(0, n, p.x.data(), p.y.data(), f.ux.data(), f.uy.data(),
                     detail::spine_column(p, f.species), detail::radius_column(p, f.species), pk);
+  auto* __restrict s = reinterpret_cast<detail::V4d*>(f.pair_sums.data());
+  std::fill(s, s + n, detail::V4d{0.0, 0.0, 0.0, 0.0});
   detail::rod_scatter_range(nl.pairs(), nl.first().data(), nl.nbr().data(), pk, box.image(),
-                            f.fx.data(), f.fy.data(), f.tau.data(), tot);
+                                s, tot);
+  double* __restrict fx = f.fx.data();
+  double* __restrict fy = f.fy.data();
+  double* __restrict tau = f.tau.data();
+  for (std::size_t i = 0; i < n; ++i) {
+    fx[i] = s[i][0];
+    fy[i] = s[i][1];
+    tau[i] = s[i][2];
+  }
 }
 
 // Rods, sampled evaluations: forces, torques, stress, energy, contact types and records.
@@ -190,26 +210,28 @@ void compute_forces(const Particles& p, const Box& box, const NeighborList& nl, 
   }
   tot = ForceTotals{};
   if (contacts) contacts->clear();
-  if (!want_totals) contacts = nullptr;
+  const std::size_t n = p.size();
+  spine_directions(p, f);
+  if (!want_totals) { // the fused loops write every force (rods: every torque) themselves
+    if (f.disks) {
+      if (!torques_stay_zero(f)) std::fill(f.tau.begin(), f.tau.end(), 0.0);
+      if (f.disk_pack.size() != n) f.disk_pack.resize(n); // once per run, not per step
+      if (f.pair_sums.size() < kSumRow * n) f.pair_sums.resize(kSumRow * n);
+      disk_forces_blocked(p, box, nl, f, tot);
+    } else {
+      if (f.pack.size() != n) f.pack.resize(n);
+      if (f.pair_sums.size() < kSumRow * n) f.pair_sums.resize(kSumRow * n);
+      rod_forces_blocked(p, box, nl, f, tot);
+    }
+    return;
+  }
   std::fill(f.fx.begin(), f.fx.end(), 0.0);
   std::fill(f.fy.begin(), f.fy.end(), 0.0);
   std::fill(f.tau.begin(), f.tau.end(), 0.0);
-  spine_directions(p, f);
-  if (f.disks) {
-    if (want_totals) {
-      disk_loop(p, box, nl, f, tot, contacts);
-      return;
-    }
-    if (f.disk_pack.size() != p.size()) f.disk_pack.resize(p.size()); // once per run
-    disk_forces_blocked(p, box, nl, f, tot);
-    return;
-  }
-  if (want_totals) {
+  if (f.disks)
+    disk_loop(p, box, nl, f, tot, contacts);
+  else
     rod_loop(p, box, nl, f, tot, contacts);
-    return;
-  }
-  if (f.pack.size() != p.size()) f.pack.resize(p.size()); // once per run, not per step
-  rod_forces_blocked(p, box, nl, f, tot);
 }
 
 void compute_forces_then(const Particles& p, const Box& box, const NeighborList& nl,

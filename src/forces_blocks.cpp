@@ -23,15 +23,6 @@ namespace shearjam {
 using namespace detail;
 namespace {
 
-// Whether the torques need no zero fill: an owner that knows its particles are all disks
-// (known_disks, Heun) has a torque array that only ever holds +0 (filled with +0 at resize and
-// by every full evaluation; no disk kernel writes it; adding a disk's slot torque +0 to +0
-// gives +0). Skipping the fills then changes no bit and takes 32 B per particle-step of memory
-// traffic off a disk step at large N (docs/performance.md, session 18).
-bool torques_stay_zero(const ForceField& f) {
-  return f.disks && f.known_disks == 1;
-}
-
 // Spine directions of particles [i0, i0 + m) into ux[0 .. m), uy[0 .. m) (the arrays of N
 // from i0, or a block's in-flight scratch) and their packed inputs into pk[0 .. m).
 SHEARJAM_MULTIVERSION void prepare_rods(std::size_t i0, std::size_t m, const Particles& p,
@@ -47,17 +38,29 @@ SHEARJAM_MULTIVERSION void prepare_disks(std::size_t i0, std::size_t m, const Pa
   detail::pack_disks(i0, i0 + m, p.x.data(), p.y.data(), radius_column(p, f.species), pk);
 }
 
-// The sums of pairs [k0, k1) of (I, J), which index both pk and the sums.
+// The sums of pairs [k0, k1) of (I, J), which index both pk and the sums' rows (disks: fx, fy;
+// rods: fx, fy, tau, unused).
 SHEARJAM_MULTIVERSION void disk_range(std::size_t k0, std::size_t k1, const std::int32_t* I,
                                       const std::int32_t* J, const PackedDisk* pk, ImageBox b,
-                                      double* ox, double* oy, ForceTotals& tally) {
-  detail::disk_scatter_range(k1 - k0, I + k0, J + k0, pk, b, ox, oy, tally);
+                                      double* sums, ForceTotals& tally) {
+  detail::disk_scatter_range(k1 - k0, I + k0, J + k0, pk, b, reinterpret_cast<V2*>(sums), tally);
 }
 
 SHEARJAM_MULTIVERSION void rod_range(std::size_t k0, std::size_t k1, const std::int32_t* I,
                                      const std::int32_t* J, const PackedParticle* pk, ImageBox b,
-                                     double* ox, double* oy, double* ot, ForceTotals& tally) {
-  detail::rod_scatter_range(k1 - k0, I + k0, J + k0, pk, b, ox, oy, ot, tally);
+                                     double* sums, ForceTotals& tally) {
+  detail::rod_scatter_range(k1 - k0, I + k0, J + k0, pk, b, reinterpret_cast<V4d*>(sums), tally);
+}
+
+// Rows [0, m) of sums (width w: 2 or 4) split into the columns fx, fy and, for w = 4, tau.
+void split_rows(const double* __restrict sums, std::size_t m, std::size_t w, double* __restrict fx,
+                double* __restrict fy, double* __restrict tau) {
+  if (w == 2) {
+    for (std::size_t l = 0; l < m; ++l) fx[l] = sums[2 * l], fy[l] = sums[2 * l + 1];
+    return;
+  }
+  for (std::size_t l = 0; l < m; ++l)
+    fx[l] = sums[4 * l], fy[l] = sums[4 * l + 1], tau[l] = sums[4 * l + 2];
 }
 
 // A blow-up's pair reported by a kernel in its own indices, mapped to particles.
@@ -156,13 +159,12 @@ namespace detail {
 void run_block(std::size_t t, std::size_t w, const Particles& p, ImageBox b, ForceField& f,
                ForceTotals* tallies, const BlockRows* out) {
   const BlockSplit& s = f.split;
-  const std::size_t n = p.size(), o = w * f.block_particles;
+  const std::size_t n = p.size(), o = w * f.block_particles, W = sum_width(f);
   ForceTotals& tally = tallies[t];
   const bool torques = !torques_stay_zero(f);
   PackedDisk* dk = f.disks ? f.block_disk_pack.data() + o : nullptr;
   PackedParticle* rk = f.disks ? nullptr : f.block_pack.data() + o;
-  double *lx = f.block_fx.data() + o, *ly = f.block_fy.data() + o, *lt = f.block_tau.data() + o;
-  if (out) lx = out->fx, ly = out->fy, lt = out->tau; // (disks: no torque in the slot)
+  double* ls = f.block_sums.data() + kSumRow * o; // (rows of kSumRow, W of them used)
   std::size_t m = 0; // the block's particles
   for_block_runs(s, t, n, [&](std::size_t i0, std::size_t i1) {
     if (f.disks)
@@ -173,32 +175,26 @@ void run_block(std::size_t t, std::size_t w, const Particles& p, ImageBox b, For
       prepare_rods(i0, i1 - i0, p, f, f.ux.data() + i0, f.uy.data() + i0, rk + m);
     m += i1 - i0;
   });
-  std::fill(lx, lx + m, 0.0);
-  std::fill(ly, ly + m, 0.0);
-  if (!f.disks) std::fill(lt, lt + m, 0.0);
+  std::fill(ls, ls + W * m, 0.0);
   const auto k0 = static_cast<std::size_t>(s.own_start[t]),
              k1 = static_cast<std::size_t>(s.own_start[t + 1]);
   if (f.disks)
-    disk_range(k0, k1, s.own_first.data(), s.own_nbr.data(), dk, b, lx, ly, tally);
+    disk_range(k0, k1, s.own_first.data(), s.own_nbr.data(), dk, b, ls, tally);
   else
-    rod_range(k0, k1, s.own_first.data(), s.own_nbr.data(), rk, b, lx, ly, lt, tally);
+    rod_range(k0, k1, s.own_first.data(), s.own_nbr.data(), rk, b, ls, tally);
   report_particles(tally, [&](std::int32_t l) { return s.particle_of(t, l); });
-  // the sums to the arrays of N (not with `out`: they stay in the slot); the disks' torques
-  // stay there either way
+  // the sums to the arrays of N, or to the slot `out` (the disks' torques stay in the arrays
+  // of N either way)
+  if (out) split_rows(ls, m, W, out->fx, out->fy, out->tau);
   std::size_t l = 0;
   if (!out || (f.disks && torques))
     for_block_runs(s, t, n, [&](std::size_t i0, std::size_t i1) {
-      const std::size_t r = i1 - i0;
-      if (!out) {
-        std::copy(lx + l, lx + l + r, f.fx.begin() + static_cast<std::ptrdiff_t>(i0));
-        std::copy(ly + l, ly + l + r, f.fy.begin() + static_cast<std::ptrdiff_t>(i0));
-        if (!f.disks)
-          std::copy(lt + l, lt + l + r, f.tau.begin() + static_cast<std::ptrdiff_t>(i0));
-      }
+      if (!out)
+        split_rows(ls + W * l, i1 - i0, W, f.fx.data() + i0, f.fy.data() + i0, f.tau.data() + i0);
       if (f.disks && torques)
         std::fill(f.tau.begin() + static_cast<std::ptrdiff_t>(i0),
                   f.tau.begin() + static_cast<std::ptrdiff_t>(i1), 0.0);
-      l += r;
+      l += i1 - i0;
     });
   const auto q0 = static_cast<std::size_t>(s.slot_start[t]),
              q1 = static_cast<std::size_t>(s.slot_start[t + 1]);
@@ -207,10 +203,8 @@ void run_block(std::size_t t, std::size_t w, const Particles& p, ImageBox b, For
     for (std::size_t q = q0; q < q1; ++q) f.slot_disk_pack[q] = dk[loc[q]];
   else
     for (std::size_t q = q0; q < q1; ++q) f.slot_pack[q] = rk[loc[q]];
-  const auto c0 = static_cast<std::ptrdiff_t>(q0), c1 = static_cast<std::ptrdiff_t>(q1);
-  std::fill(f.cfx.begin() + c0, f.cfx.begin() + c1, 0.0);
-  std::fill(f.cfy.begin() + c0, f.cfy.begin() + c1, 0.0);
-  if (torques) std::fill(f.ctau.begin() + c0, f.ctau.begin() + c1, 0.0);
+  std::fill(f.slot_sums.begin() + static_cast<std::ptrdiff_t>(W * q0),
+            f.slot_sums.begin() + static_cast<std::ptrdiff_t>(W * q1), 0.0);
 }
 
 // Group g's pairs into their slots, from the slots' packed inputs (both blocks must have run).
@@ -220,11 +214,11 @@ void run_group(std::size_t g, ImageBox b, ForceField& f, ForceTotals* tallies) {
              k1 = static_cast<std::size_t>(s.g_start[g + 1]);
   ForceTotals& tally = tallies[s.blocks + g];
   if (f.disks)
-    disk_range(k0, k1, s.x_sfirst.data(), s.x_snbr.data(), f.slot_disk_pack.data(), b, f.cfx.data(),
-               f.cfy.data(), tally);
+    disk_range(k0, k1, s.x_sfirst.data(), s.x_snbr.data(), f.slot_disk_pack.data(), b,
+               f.slot_sums.data(), tally);
   else
-    rod_range(k0, k1, s.x_sfirst.data(), s.x_snbr.data(), f.slot_pack.data(), b, f.cfx.data(),
-              f.cfy.data(), f.ctau.data(), tally);
+    rod_range(k0, k1, s.x_sfirst.data(), s.x_snbr.data(), f.slot_pack.data(), b,
+              f.slot_sums.data(), tally);
   report_particles(tally,
                    [&](std::int32_t q) { return s.slot_particle[static_cast<std::size_t>(q)]; });
 }
@@ -235,27 +229,36 @@ void run_group(std::size_t g, ImageBox b, ForceField& f, ForceTotals* tallies) {
 void finish_block(std::size_t q, std::size_t n, ForceField& f, const ChunkPass* then,
                   const BlockRows* out) {
   const BlockSplit& s = f.split;
-  const bool torques = !torques_stay_zero(f);
+  // (disks: a slot holds no torque; the particle's stays +0)
+  const double* c = f.slot_sums.data();
   if (!out) {
     for (std::int32_t k = s.slot_start[q]; k < s.slot_start[q + 1]; ++k) {
       const auto i = static_cast<std::size_t>(s.slot_particle[k]);
-      f.fx[i] += f.cfx[k];
-      f.fy[i] += f.cfy[k];
-      if (torques) f.tau[i] += f.ctau[k];
+      const auto r = static_cast<std::size_t>(k);
+      if (f.disks) {
+        f.fx[i] += c[2 * r];
+        f.fy[i] += c[2 * r + 1];
+      } else {
+        f.fx[i] += c[4 * r];
+        f.fy[i] += c[4 * r + 1];
+        f.tau[i] += c[4 * r + 2];
+      }
     }
     if (then) for_block_runs(s, q, n, *then);
     return;
   }
-  // the same additions into the slot, at the particle's local index (disks: torques in the
-  // arrays of N)
+  // the same additions into the slot, at the particle's local index
   for (std::int32_t k = s.slot_start[q]; k < s.slot_start[q + 1]; ++k) {
     const auto l = static_cast<std::size_t>(s.slot_local[k]);
-    out->fx[l] += f.cfx[k];
-    out->fy[l] += f.cfy[k];
-    if (!f.disks)
-      out->tau[l] += f.ctau[k];
-    else if (torques)
-      f.tau[static_cast<std::size_t>(s.slot_particle[k])] += f.ctau[k];
+    const auto r = static_cast<std::size_t>(k);
+    if (f.disks) {
+      out->fx[l] += c[2 * r];
+      out->fy[l] += c[2 * r + 1];
+    } else {
+      out->fx[l] += c[4 * r];
+      out->fy[l] += c[4 * r + 1];
+      out->tau[l] += c[4 * r + 2];
+    }
   }
   if (!then) return;
   struct Off { // (the arrays of N again after the pass, also if it throws)
@@ -283,8 +286,7 @@ void prepare_blocks(const Particles& p, const NeighborList& nl, ForceField& f) {
   const BlockSplit& s = f.split;
   const std::size_t nslot = s.slot_particle.size(), B = s.blocks, G = s.groups();
   // resize, not assign: no allocation once the arrays have reached their largest size
-  if (f.cfx.size() < nslot)
-    for (auto* v : {&f.cfx, &f.cfy, &f.ctau}) v->resize(nslot);
+  if (f.slot_sums.size() < kSumRow * nslot) f.slot_sums.resize(kSumRow * nslot);
   f.tally.assign(B + G, ForceTotals{});
   const auto T = static_cast<std::size_t>(std::max(1, f.threads));
   // the scratch: once per run, not per step (resize only grows)
@@ -296,8 +298,7 @@ void prepare_blocks(const Particles& p, const NeighborList& nl, ForceField& f) {
     if (f.block_pack.size() < scratch) f.block_pack.resize(scratch);
     if (f.slot_pack.size() < nslot) f.slot_pack.resize(nslot);
   }
-  if (f.block_fx.size() < scratch)
-    for (auto* v : {&f.block_fx, &f.block_fy, &f.block_tau}) v->resize(scratch);
+  if (f.block_sums.size() < kSumRow * scratch) f.block_sums.resize(kSumRow * scratch);
 }
 
 void collect_tallies(const std::vector<ForceTotals>& tallies, ForceTotals& tot) {

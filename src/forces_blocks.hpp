@@ -33,10 +33,10 @@ template <class F> void for_block_runs(const BlockSplit& s, std::size_t t, std::
 // sized (they only grow: no allocation in the step loop), f.tally set to B + G zero tallies.
 void prepare_blocks(const Particles& p, const NeighborList& nl, ForceField& f);
 
-// Block t's positions packed into thread scratch w and its own pairs summed into f.fx, f.fy,
-// f.tau (with `out`: into out's rows in the block's local numbering, its spine directions too,
-// and nothing into the arrays of N but the disks' torques); its slots' packed inputs filled
-// and their sums zeroed. Blow-ups in tallies[t].
+// Block t's positions packed into thread scratch w and its own pairs summed there (rows of
+// sums, kSumRow), then copied to f.fx, f.fy, f.tau (with `out`: to out's rows in the block's
+// local numbering, its spine directions too, and nothing to the arrays of N but the disks'
+// torques); its slots' packed inputs filled and their sums zeroed. Blow-ups in tallies[t].
 void run_block(std::size_t t, std::size_t w, const Particles& p, ImageBox b, ForceField& f,
                ForceTotals* tallies, const BlockRows* out = nullptr);
 

@@ -49,6 +49,11 @@ struct BlockRows {
   double *fx, *fy, *tau, *ux, *uy;
 };
 
+// The forces-only kernels sum each particle's force (and torque) side by side in one row
+// (src/pair_scatter.hpp): (fx, fy) for disks, (fx, fy, tau, unused) for rods; kSumRow doubles
+// are kept per row, sum_width of them used.
+inline constexpr std::size_t kSumRow = 4;
+
 // Per-particle elastic force and torque (output of the pair loop), plus scratch.
 struct ForceField {
   Doubles fx, fy, tau; // elastic force (k_e/2R_s) and torque (k_e) on each particle
@@ -71,14 +76,17 @@ struct ForceField {
   std::size_t block_particles = kBlockParticles; // block_split.hpp; tests lower it
   std::vector<PackedParticle> pack; // rods' serial forces-only kernels (resized once, not per step)
   std::vector<PackedDisk> disk_pack; // disks' serial forces-only kernels (resized once)
+  // The serial forces-only kernels' sums, a row per particle (kSumRow), copied to fx, fy, tau
+  // after the loop.
+  Doubles pair_sums;
   BlockSplit split;                  // the list by blocks (rebuilt with the list)
-  Doubles cfx, cfy, ctau; // per boundary slot: sums of the pairs between blocks
+  Doubles slot_sums; // per boundary slot, a row of sums (kSumRow) of the pairs between blocks
   // The evaluations by blocks' scratch (forces_blocks.cpp): per thread, one block's packed
   // inputs and sums in its local numbering (block_particles each), which stay in the core's L2
   // instead of arrays of N streamed through memory; per slot, its particle's packed inputs.
   std::vector<PackedParticle> block_pack, slot_pack;
   std::vector<PackedDisk> block_disk_pack, slot_disk_pack;
-  Doubles block_fx, block_fy, block_tau;
+  Doubles block_sums; // (rows of kSumRow)
   std::vector<ForceTotals> tally;     // per-task blow-up counts
   // compute_forces_one_sweep: the second stage's tallies; per stage, each block's progress and
   // its groups still to run; the order of the blocks in the sweep (chosen per split; any
@@ -141,6 +149,16 @@ bool all_disks(const Particles& p);
 inline bool field_disks(const ForceField& f, const Particles& p) {
   return f.known_disks >= 0 ? f.known_disks == 1 : all_disks(p);
 }
+
+// Whether the torques need no zero fill: an owner that knows its particles are all disks
+// (known_disks, Heun) has a torque array that only ever holds +0 (filled with +0 at resize and
+// by every full evaluation; no disk kernel writes it; adding a disk's slot torque +0 to +0
+// gives +0). Skipping the fills then changes no bit and takes 32 B per particle-step of memory
+// traffic off a disk step at large N (docs/performance.md, session 18).
+inline bool torques_stay_zero(const ForceField& f) { return f.disks && f.known_disks == 1; }
+
+// The doubles of a row of sums that f's kernels use (see kSumRow).
+inline std::size_t sum_width(const ForceField& f) { return f.disks ? 2 : 4; }
 
 // Fills f.ux, f.uy (and f.disks) from p.theta. Called by compute_forces.
 void spine_directions(const Particles& p, ForceField& f);

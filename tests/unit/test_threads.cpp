@@ -159,7 +159,7 @@ TEST(Threads, ParticleArraysStartAtACacheLine) {
         EXPECT_TRUE(at_line(*v));
   }
   const ForceField& f = s.heun.forces();
-  for (const Doubles* v : {&f.fx, &f.fy, &f.tau, &f.ux, &f.uy, &f.cfx, &f.block_fx})
+  for (const Doubles* v : {&f.fx, &f.fy, &f.tau, &f.ux, &f.uy, &f.slot_sums, &f.block_sums})
     EXPECT_TRUE(at_line(*v));
 }
 
