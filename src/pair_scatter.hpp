@@ -36,22 +36,24 @@ disk_scatter_range(std::size_t np, const std::int32_t* __restrict first,
     const std::size_t m = std::min(B, np - k0);
     const std::int32_t* __restrict I = first + k0, * __restrict J = nbr + k0;
     const std::int64_t coincident = disk_block(m, I, J, pk, b, bgx, bgy);
-    // (the first particle's sum in registers: without it a store-to-load chain through memory,
-    // 6% of a step)
+    // The first particle's sum in registers, as two doubles: without it a store-to-load chain
+    // through memory (6% of a step); as one 16-byte vector, GCC 12 kept it on the stack (5%).
     std::int32_t cur = I[0];
-    V2 s = fxy[cur];
+    double sx = fxy[cur][0], sy = fxy[cur][1];
     for (std::size_t q = 0; q < m; ++q) {
-      const V2 g = {bgx[q], bgy[q]};
+      const double gx = bgx[q], gy = bgy[q];
       const std::int32_t i = I[q];
       if (i != cur) {
-        fxy[cur] = s;
+        fxy[cur] = V2{sx, sy};
         cur = i;
-        s = fxy[i];
+        sx = fxy[i][0];
+        sy = fxy[i][1];
       }
-      s += g;
-      fxy[J[q]] -= g;
+      sx += gx;
+      sy += gy;
+      fxy[J[q]] -= V2{gx, gy};
     }
-    fxy[cur] = s;
+    fxy[cur] = V2{sx, sy};
     if (coincident > 0) [[unlikely]]
       locate_coincident(m, I, J, pk, b, tot);
   }
