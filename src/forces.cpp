@@ -7,7 +7,8 @@
 #include "shearjam/contact.hpp"
 #include "shearjam/multiversion.hpp"
 #include "shearjam/trig.hpp"
-#include "pair_scatter.hpp"
+#include "forces_blocks.hpp"
+#include "pair_blocks.hpp"
 
 namespace shearjam {
 
@@ -35,23 +36,20 @@ LoopView loop_view(const Particles& p, const Box& box, const NeighborList& nl, F
 
 // Disks, forces only (the Heun predictor and every unsampled first stage: nearly all
 // evaluations), over the whole list: pair_scatter.hpp's fused loop (the pair law a block of
-// 64 pairs at a time, vectorised; the scatter in pair order).
-SHEARJAM_MULTIVERSION void disk_forces_blocked(const Particles& p, const Box& box,
-                                               const NeighborList& nl, ForceField& f,
-                                               ForceTotals& tot) {
+// 64 pairs at a time, vectorised; the scatter in pair order) into rows of sums.
+SHEARJAM_MULTIVERSION void pack_disks_all(const Particles& p, ForceField& f) {
+  detail::pack_disks(0, p.size(), p.x.data(), p.y.data(), detail::radius_column(p, f.species),
+                     f.disk_pack.data());
+}
+
+void disk_forces_blocked(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
+                         ForceTotals& tot) {
   const std::size_t n = p.size();
-  PackedDisk* __restrict pk = f.disk_pack.data();
-  detail::pack_disks(0, n, p.x.data(), p.y.data(), detail::radius_column(p, f.species), pk);
-  auto* __restrict s = reinterpret_cast<detail::V2*>(f.pair_sums.data());
-  std::fill(s, s + n, detail::V2{0.0, 0.0});
-  detail::disk_scatter_range(nl.pairs(), nl.first().data(), nl.nbr().data(), pk, box.image(),
-                                s, tot);
-  double* __restrict fx = f.fx.data();
-  double* __restrict fy = f.fy.data();
-  for (std::size_t i = 0; i < n; ++i) {
-    fx[i] = s[i][0];
-    fy[i] = s[i][1];
-  }
+  pack_disks_all(p, f);
+  std::fill(f.pair_sums.begin(), f.pair_sums.begin() + static_cast<std::ptrdiff_t>(2 * n), 0.0);
+  detail::disk_range(0, nl.pairs(), nl.first().data(), nl.nbr().data(), f.disk_pack.data(),
+                     box.image(), f.pair_sums.data(), tot);
+  detail::split_rows(f.pair_sums.data(), n, 2, f.fx.data(), f.fy.data(), nullptr);
 }
 
 // Disks, sampled evaluations: forces plus stress, energy, contact counts and records. The
@@ -106,26 +104,21 @@ SHEARJAM_MULTIVERSION void disk_loop(const Particles& p, const Box& box, const N
   tot.by_type[0] = contacts;
 }
 
-// Rods, forces and torques only: the same fused loop (pair_scatter.hpp) over the whole list.
-SHEARJAM_MULTIVERSION void rod_forces_blocked(const Particles& p, const Box& box,
-                                              const NeighborList& nl, ForceField& f,
-                                              ForceTotals& tot) {
+// Rods, forces and torques only: the same fused loop over the whole list.
+SHEARJAM_MULTIVERSION void pack_rods_all(const Particles& p, ForceField& f) {
+  detail::pack_rods(0, p.size(), p.x.data(), p.y.data(), f.ux.data(), f.uy.data(),
+                    detail::spine_column(p, f.species), detail::radius_column(p, f.species),
+                    f.pack.data());
+}
+
+void rod_forces_blocked(const Particles& p, const Box& box, const NeighborList& nl, ForceField& f,
+                        ForceTotals& tot) {
   const std::size_t n = p.size();
-  PackedParticle* __restrict pk = f.pack.data();
-  detail::pack_rods(0, n, p.x.data(), p.y.data(), f.ux.data(), f.uy.data(),
-                    detail::spine_column(p, f.species), detail::radius_column(p, f.species), pk);
-  auto* __restrict s = reinterpret_cast<detail::V4d*>(f.pair_sums.data());
-  std::fill(s, s + n, detail::V4d{0.0, 0.0, 0.0, 0.0});
-  detail::rod_scatter_range(nl.pairs(), nl.first().data(), nl.nbr().data(), pk, box.image(),
-                                s, tot);
-  double* __restrict fx = f.fx.data();
-  double* __restrict fy = f.fy.data();
-  double* __restrict tau = f.tau.data();
-  for (std::size_t i = 0; i < n; ++i) {
-    fx[i] = s[i][0];
-    fy[i] = s[i][1];
-    tau[i] = s[i][2];
-  }
+  pack_rods_all(p, f);
+  std::fill(f.pair_sums.begin(), f.pair_sums.begin() + static_cast<std::ptrdiff_t>(4 * n), 0.0);
+  detail::rod_range(0, nl.pairs(), nl.first().data(), nl.nbr().data(), f.pack.data(), box.image(),
+                    f.pair_sums.data(), tot);
+  detail::split_rows(f.pair_sums.data(), n, 4, f.fx.data(), f.fy.data(), f.tau.data());
 }
 
 // Rods, sampled evaluations: forces, torques, stress, energy, contact types and records.

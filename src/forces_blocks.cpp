@@ -38,31 +38,6 @@ SHEARJAM_MULTIVERSION void prepare_disks(std::size_t i0, std::size_t m, const Pa
   detail::pack_disks(i0, i0 + m, p.x.data(), p.y.data(), radius_column(p, f.species), pk);
 }
 
-// The sums of pairs [k0, k1) of (I, J), which index both pk and the sums' rows (disks: fx, fy;
-// rods: fx, fy, tau, unused).
-SHEARJAM_MULTIVERSION void disk_range(std::size_t k0, std::size_t k1, const std::int32_t* I,
-                                      const std::int32_t* J, const PackedDisk* pk, ImageBox b,
-                                      double* sums, ForceTotals& tally) {
-  detail::disk_scatter_range(k1 - k0, I + k0, J + k0, pk, b, reinterpret_cast<V2*>(sums), tally);
-}
-
-SHEARJAM_MULTIVERSION void rod_range(std::size_t k0, std::size_t k1, const std::int32_t* I,
-                                     const std::int32_t* J, const PackedParticle* pk, ImageBox b,
-                                     double* sums, ForceTotals& tally) {
-  detail::rod_scatter_range(k1 - k0, I + k0, J + k0, pk, b, reinterpret_cast<V4d*>(sums), tally);
-}
-
-// Rows [0, m) of sums (width w: 2 or 4) split into the columns fx, fy and, for w = 4, tau.
-void split_rows(const double* __restrict sums, std::size_t m, std::size_t w, double* __restrict fx,
-                double* __restrict fy, double* __restrict tau) {
-  if (w == 2) {
-    for (std::size_t l = 0; l < m; ++l) fx[l] = sums[2 * l], fy[l] = sums[2 * l + 1];
-    return;
-  }
-  for (std::size_t l = 0; l < m; ++l)
-    fx[l] = sums[4 * l], fy[l] = sums[4 * l + 1], tau[l] = sums[4 * l + 2];
-}
-
 // A blow-up's pair reported by a kernel in its own indices, mapped to particles.
 template <class Map> void report_particles(ForceTotals& tally, Map&& particle) {
   if (tally.crossed == 0) return;
@@ -147,6 +122,31 @@ void run_team(std::size_t T, const Particles& p, ImageBox b, ForceField& f, cons
 } // namespace
 
 namespace detail {
+
+// The sums of pairs [k0, k1) of (I, J), which index both pk and the sums' rows (disks: fx, fy;
+// rods: fx, fy, tau, unused).
+SHEARJAM_MULTIVERSION void disk_range(std::size_t k0, std::size_t k1, const std::int32_t* I,
+                                      const std::int32_t* J, const PackedDisk* pk, ImageBox b,
+                                      double* sums, ForceTotals& tally) {
+  detail::disk_scatter_range(k1 - k0, I + k0, J + k0, pk, b, reinterpret_cast<V2*>(sums), tally);
+}
+
+SHEARJAM_MULTIVERSION void rod_range(std::size_t k0, std::size_t k1, const std::int32_t* I,
+                                     const std::int32_t* J, const PackedParticle* pk, ImageBox b,
+                                     double* sums, ForceTotals& tally) {
+  detail::rod_scatter_range(k1 - k0, I + k0, J + k0, pk, b, reinterpret_cast<V4d*>(sums), tally);
+}
+
+SHEARJAM_MULTIVERSION void split_rows(const double* __restrict sums, std::size_t m, std::size_t w, double* __restrict fx,
+                double* __restrict fy, double* __restrict tau) {
+  if (w == 2) {
+    for (std::size_t l = 0; l < m; ++l) fx[l] = sums[2 * l], fy[l] = sums[2 * l + 1];
+    return;
+  }
+  for (std::size_t l = 0; l < m; ++l)
+    fx[l] = sums[4 * l], fy[l] = sums[4 * l + 1], tau[l] = sums[4 * l + 2];
+}
+
 
 // Block t on scratch w (the running thread's): its packed inputs, per run of consecutive
 // chunks, and its own pairs summed into zeroed sums, all in the block's local numbering in

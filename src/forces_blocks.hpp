@@ -29,6 +29,17 @@ template <class F> void for_block_runs(const BlockSplit& s, std::size_t t, std::
   }
 }
 
+// The fused loops of pair_scatter.hpp over pairs [k0, k1) of (I, J), which index both pk and
+// the rows of sums (kSumRow: disks fx, fy; rods fx, fy, tau, unused), compiled once for every
+// caller (the whole list in forces.cpp, a block or a group here).
+void disk_range(std::size_t k0, std::size_t k1, const std::int32_t* I, const std::int32_t* J,
+                const PackedDisk* pk, ImageBox b, double* sums, ForceTotals& tally);
+void rod_range(std::size_t k0, std::size_t k1, const std::int32_t* I, const std::int32_t* J,
+               const PackedParticle* pk, ImageBox b, double* sums, ForceTotals& tally);
+// Rows [0, m) of sums (width w: 2 or 4) split into the columns fx, fy and, for w = 4, tau.
+void split_rows(const double* sums, std::size_t m, std::size_t w, double* fx, double* fy,
+                double* tau);
+
 // The split brought up to date with the list (at rebuilds only), the slot and scratch arrays
 // sized (they only grow: no allocation in the step loop), f.tally set to B + G zero tallies.
 void prepare_blocks(const Particles& p, const NeighborList& nl, ForceField& f);

@@ -36,24 +36,23 @@ disk_scatter_range(std::size_t np, const std::int32_t* __restrict first,
     const std::size_t m = std::min(B, np - k0);
     const std::int32_t* __restrict I = first + k0, * __restrict J = nbr + k0;
     const std::int64_t coincident = disk_block(m, I, J, pk, b, bgx, bgy);
-    // The first particle's sum in registers, as two doubles: without it a store-to-load chain
-    // through memory (6% of a step); as one 16-byte vector, GCC 12 kept it on the stack (5%).
+    // The first particle's sum in registers: without it a store-to-load chain through memory
+    // (6% of a step). (Inlined into a larger function, GCC 12 kept it on the stack, 5% of a disk
+    // step: so every caller goes through detail::disk_range, compiled once.)
     std::int32_t cur = I[0];
-    double sx = fxy[cur][0], sy = fxy[cur][1];
+    V2 s = fxy[cur];
     for (std::size_t q = 0; q < m; ++q) {
-      const double gx = bgx[q], gy = bgy[q];
+      const V2 g = {bgx[q], bgy[q]};
       const std::int32_t i = I[q];
       if (i != cur) {
-        fxy[cur] = V2{sx, sy};
+        fxy[cur] = s;
         cur = i;
-        sx = fxy[i][0];
-        sy = fxy[i][1];
+        s = fxy[i];
       }
-      sx += gx;
-      sy += gy;
-      fxy[J[q]] -= V2{gx, gy};
+      s += g;
+      fxy[J[q]] -= g;
     }
-    fxy[cur] = V2{sx, sy};
+    fxy[cur] = s;
     if (coincident > 0) [[unlikely]]
       locate_coincident(m, I, J, pk, b, tot);
   }
