@@ -136,9 +136,10 @@ SHEARJAM_MULTIVERSION std::size_t apply_turns(std::size_t n, const double* turns
   return nonfinite;
 }
 
-SHEARJAM_MULTIVERSION void predict_scaled(std::size_t n, double dt, double lambda,
-                                          double* __restrict q, double* __restrict q0,
-                                          const double* __restrict v) {
+// (one pass: GCC would otherwise split the copy into q0 off as a memcpy and loop over q again)
+SHEARJAM_MULTIVERSION __attribute__((optimize("no-tree-loop-distribute-patterns"))) void
+predict_scaled(std::size_t n, double dt, double lambda, double* __restrict q,
+               double* __restrict q0, const double* __restrict v) {
   for (std::size_t i = 0; i < n; ++i) {
     q0[i] = q[i];
     q[i] = lambda * (q[i] + dt * v[i]);
