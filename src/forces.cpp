@@ -46,10 +46,10 @@ void disk_forces_blocked(const Particles& p, const Box& box, const NeighborList&
                          ForceTotals& tot) {
   const std::size_t n = p.size();
   pack_disks_all(p, f);
-  std::fill(f.pair_sums.begin(), f.pair_sums.begin() + static_cast<std::ptrdiff_t>(2 * n), 0.0);
+  // (pair_sums holds zeros: take_rows)
   detail::disk_range(0, nl.pairs(), nl.first().data(), nl.nbr().data(), f.disk_pack.data(),
                      box.image(), f.pair_sums.data(), tot);
-  detail::split_rows(f.pair_sums.data(), n, 2, f.fx.data(), f.fy.data(), nullptr);
+  detail::take_rows(f.pair_sums.data(), n, 2, f.fx.data(), f.fy.data(), nullptr);
 }
 
 // Disks, sampled evaluations: forces plus stress, energy, contact counts and records. The
@@ -115,10 +115,9 @@ void rod_forces_blocked(const Particles& p, const Box& box, const NeighborList& 
                         ForceTotals& tot) {
   const std::size_t n = p.size();
   pack_rods_all(p, f);
-  std::fill(f.pair_sums.begin(), f.pair_sums.begin() + static_cast<std::ptrdiff_t>(4 * n), 0.0);
   detail::rod_range(0, nl.pairs(), nl.first().data(), nl.nbr().data(), f.pack.data(), box.image(),
                     f.pair_sums.data(), tot);
-  detail::split_rows(f.pair_sums.data(), n, 4, f.fx.data(), f.fy.data(), f.tau.data());
+  detail::take_rows(f.pair_sums.data(), n, 4, f.fx.data(), f.fy.data(), f.tau.data());
 }
 
 // Rods, sampled evaluations: forces, torques, stress, energy, contact types and records.

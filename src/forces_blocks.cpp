@@ -137,19 +137,24 @@ SHEARJAM_MULTIVERSION void rod_range(std::size_t k0, std::size_t k1, const std::
   detail::rod_scatter_range(k1 - k0, I + k0, J + k0, pk, b, reinterpret_cast<V4d*>(sums), tally);
 }
 
-SHEARJAM_MULTIVERSION void split_rows(const double* __restrict sums, std::size_t m, std::size_t w, double* __restrict fx,
-                double* __restrict fy, double* __restrict tau) {
+SHEARJAM_MULTIVERSION void take_rows(double* __restrict sums, std::size_t m, std::size_t w,
+                                     double* __restrict fx, double* __restrict fy,
+                                     double* __restrict tau) {
   if (w == 2) {
-    for (std::size_t l = 0; l < m; ++l) fx[l] = sums[2 * l], fy[l] = sums[2 * l + 1];
+    for (std::size_t l = 0; l < m; ++l) {
+      fx[l] = sums[2 * l], fy[l] = sums[2 * l + 1];
+      sums[2 * l] = 0.0, sums[2 * l + 1] = 0.0;
+    }
     return;
   }
-  for (std::size_t l = 0; l < m; ++l)
+  for (std::size_t l = 0; l < m; ++l) {
     fx[l] = sums[4 * l], fy[l] = sums[4 * l + 1], tau[l] = sums[4 * l + 2];
+    sums[4 * l] = 0.0, sums[4 * l + 1] = 0.0, sums[4 * l + 2] = 0.0;
+  }
 }
 
-
 // Block t on scratch w (the running thread's): its packed inputs, per run of consecutive
-// chunks, and its own pairs summed into zeroed sums, all in the block's local numbering in
+// chunks, and its own pairs summed into the zero sums, all in the block's local numbering in
 // block-sized scratch that stays in this core's L2; the sums copied to the block's particles
 // (the same additions from +0 in the same order as into the particle arrays: the same bits),
 // the slots' packed inputs copied from the scratch, and the slot sums zeroed for the groups to
@@ -175,7 +180,7 @@ void run_block(std::size_t t, std::size_t w, const Particles& p, ImageBox b, For
       prepare_rods(i0, i1 - i0, p, f, f.ux.data() + i0, f.uy.data() + i0, rk + m);
     m += i1 - i0;
   });
-  std::fill(ls, ls + W * m, 0.0);
+  // (ls holds zeros: every row summed into is taken, copied and zeroed, below)
   const auto k0 = static_cast<std::size_t>(s.own_start[t]),
              k1 = static_cast<std::size_t>(s.own_start[t + 1]);
   if (f.disks)
@@ -185,12 +190,12 @@ void run_block(std::size_t t, std::size_t w, const Particles& p, ImageBox b, For
   report_particles(tally, [&](std::int32_t l) { return s.particle_of(t, l); });
   // the sums to the arrays of N, or to the slot `out` (the disks' torques stay in the arrays
   // of N either way)
-  if (out) split_rows(ls, m, W, out->fx, out->fy, out->tau);
+  if (out) take_rows(ls, m, W, out->fx, out->fy, out->tau);
   std::size_t l = 0;
   if (!out || (f.disks && torques))
     for_block_runs(s, t, n, [&](std::size_t i0, std::size_t i1) {
       if (!out)
-        split_rows(ls + W * l, i1 - i0, W, f.fx.data() + i0, f.fy.data() + i0, f.tau.data() + i0);
+        take_rows(ls + W * l, i1 - i0, W, f.fx.data() + i0, f.fy.data() + i0, f.tau.data() + i0);
       if (f.disks && torques)
         std::fill(f.tau.begin() + static_cast<std::ptrdiff_t>(i0),
                   f.tau.begin() + static_cast<std::ptrdiff_t>(i1), 0.0);

@@ -36,6 +36,7 @@ Heun::Heun(double dt, const Flow& flow, const Particles& p)
   if (disks_ && pure_rate_ == 0.0) turned_.assign(n, 0); // (Second::spin: one_sweep's marks)
   if (disks_ && pure_rate_ == 0.0) pending_turns_.reserve(kMaxPendingTurns);
   for (auto* v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_}) v->assign(n, 0.0);
+  outside_.assign((n + kParticleChunk - 1) / kParticleChunk, 0);
 }
 
 void Heun::set_species_tables(bool on) {
@@ -172,17 +173,21 @@ void Heun::wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g
                         const NeighborList::MoveTest* next, std::int64_t& count) {
   const std::size_t np = p.size();
   const double Lx = box.Lx, Ly = box.Ly;
-  for (std::size_t i = 0; i < np; ++i) {
-    double x = p.x[i], y = p.y[i];
-    if (y < 0.0 || y >= Ly || x < 0.0 || x >= Lx) {
-      // (the particle and its reference move by the same lattice vector, but in rounded
-      // arithmetic, so its term of the carried count is taken again)
-      if (next) count -= nl.count_moved(*next, p, i, i + 1);
-      const Box::Shift sh = box.wrap(x, y);
-      nl.on_wrap(i, sh.ny, sh.nx, box, g);
-      p.x[i] = x;
-      p.y[i] = y;
-      if (next) count += nl.count_moved(*next, p, i, i + 1);
+  for (std::size_t k = 0; k < outside_.size(); ++k) { // (in index order, as over all of them)
+    if (outside_[k] == 0) continue;
+    outside_[k] = 0;
+    for (std::size_t i = k * kParticleChunk; i < std::min(np, (k + 1) * kParticleChunk); ++i) {
+      double x = p.x[i], y = p.y[i];
+      if (y < 0.0 || y >= Ly || x < 0.0 || x >= Lx) {
+        // (the particle and its reference move by the same lattice vector, but in rounded
+        // arithmetic, so its term of the carried count is taken again)
+        if (next) count -= nl.count_moved(*next, p, i, i + 1);
+        const Box::Shift sh = box.wrap(x, y);
+        nl.on_wrap(i, sh.ny, sh.nx, box, g);
+        p.x[i] = x;
+        p.y[i] = y;
+        if (next) count += nl.count_moved(*next, p, i, i + 1);
+      }
     }
   }
 }
@@ -257,7 +262,11 @@ void Heun::correct(Particles& p, const NeighborList& nl, const Second& s, double
     else if (!defer_turns_) // (deferred: record_turn)
       t.bad += turn_angles(m, h, s.w1, w2, p.theta.data() + c,
                            any_turned_ ? turned_.data() + c : nullptr);
-    t.out += count_outside(m, s.b1.Lx, s.b1.Ly, p.x.data() + c, p.y.data() + c);
+    const std::size_t out = count_outside(m, s.b1.Lx, s.b1.Ly, p.x.data() + c, p.y.data() + c);
+    if (out > 0) {
+      t.out += out;
+      for (std::size_t k = c / kParticleChunk; k <= (c1 - 1) / kParticleChunk; ++k) outside_[k] = 1;
+    }
     // the next step's list test, while the corrected particles are in cache
     if (next) t.over += nl.count_moved(*next, p, c, c1);
   }

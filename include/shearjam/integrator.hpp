@@ -218,8 +218,9 @@ private:
   void own_test(NeighborList::MoveTest& t) const;
   [[noreturn]] void throw_nonfinite(std::int64_t n) const;
   void clear_turned(); // unmarks every angle turned_ marks
-  // Wraps the particles outside the primary cell into it (the corrector counts them); with
-  // `next`, each wrapped particle's term of `count` is taken again after its wrap.
+  // Wraps the particles outside the primary cell into it (the corrector counts them and marks
+  // their chunks, outside_, which this scans and unmarks); with `next`, each wrapped particle's
+  // term of `count` is taken again after its wrap.
   void wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g,
                     const NeighborList::MoveTest* next, std::int64_t& count);
 
@@ -256,6 +257,12 @@ private:
   // the state at step n and the first stage's rates (the second stage's live in a stack
   // buffer of its pass: second_stage)
   Doubles x0_, y0_, th0_, vx1_, vy1_, w1_;
+  // Per chunk of kParticleChunk particles: the corrector found one outside the primary cell.
+  // So wrap_outside reads those chunks, not all N positions (a pass over memory at large N,
+  // where some particle leaves the cell in nearly every step). Each chunk is marked only by
+  // the thread correcting it (the passes run on whole chunks); a mark left by a one-sweep
+  // step's taken-back blocks only widens the scan.
+  mutable std::vector<unsigned char> outside_;
 };
 
 } // namespace shearjam
