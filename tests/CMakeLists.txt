@@ -30,6 +30,7 @@ add_executable(shearjam_unit_tests
   unit/test_deferred_turns.cpp
   unit/test_list_count.cpp
   unit/test_two_level_list.cpp
+  unit/test_wrap.cpp
   unit/test_reorder.cpp
   unit/test_pure_shear.cpp
   unit/test_line_contacts.cpp
