@@ -60,6 +60,13 @@ TEST_P(ForcePathVsAllPairs, ManySteps) {
       ForceTotals gt;
       compute_forces(s.particles, s.box, s.nlist, g, gt, false);
       EXPECT_EQ(gt.crossed, 0);
+      // evaluated again into the same field: the same bits (the kernels' rows of sums are left
+      // at zero after each evaluation, take_rows)
+      const ForceField g1 = g;
+      compute_forces(s.particles, s.box, s.nlist, g, gt, false);
+      EXPECT_EQ(g.fx, g1.fx);
+      EXPECT_EQ(g.fy, g1.fy);
+      EXPECT_EQ(g.tau, g1.tau);
       for (std::size_t i = 0; i < g.fx.size(); ++i) {
         EXPECT_NEAR(g.fx[i], r.fx[i], 1e-10 * scale);
         EXPECT_NEAR(g.fy[i], r.fy[i], 1e-10 * scale);
@@ -81,6 +88,11 @@ TEST_P(ForcePathVsAllPairs, ManySteps) {
           ForceTotals ht;
           compute_forces(s.particles, s.box, s.nlist, h, ht, false);
           EXPECT_EQ(ht.crossed, 0);
+          const ForceField h1 = h;
+          compute_forces(s.particles, s.box, s.nlist, h, ht, false);
+          EXPECT_EQ(h.fx, h1.fx);
+          EXPECT_EQ(h.fy, h1.fy);
+          EXPECT_EQ(h.tau, h1.tau);
           EXPECT_EQ(h.split.blocks, 1024 / block);
           EXPECT_GT(h.split.x_first.size(), 0u); // some pairs between blocks
           if (threads == 1) {
