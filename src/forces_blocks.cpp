@@ -234,37 +234,25 @@ void run_group(std::size_t g, ImageBox b, ForceField& f, ForceTotals* tallies) {
 void finish_block(std::size_t q, std::size_t n, ForceField& f, const ChunkPass* then,
                   const BlockRows* out) {
   const BlockSplit& s = f.split;
-  // (disks: a slot holds no torque; the particle's stays +0)
-  const double* c = f.slot_sums.data();
+  // slot k's row added at index i of fx, fy, tau (disks: a slot holds no torque, and the
+  // particle's stays +0)
+  const std::size_t W = sum_width(f);
+  const auto add_slot = [&](std::int32_t k, std::size_t i, double* fx, double* fy, double* tau) {
+    const double* c = f.slot_sums.data() + W * static_cast<std::size_t>(k);
+    fx[i] += c[0];
+    fy[i] += c[1];
+    if (W == 4) tau[i] += c[2];
+  };
   if (!out) {
-    for (std::int32_t k = s.slot_start[q]; k < s.slot_start[q + 1]; ++k) {
-      const auto i = static_cast<std::size_t>(s.slot_particle[k]);
-      const auto r = static_cast<std::size_t>(k);
-      if (f.disks) {
-        f.fx[i] += c[2 * r];
-        f.fy[i] += c[2 * r + 1];
-      } else {
-        f.fx[i] += c[4 * r];
-        f.fy[i] += c[4 * r + 1];
-        f.tau[i] += c[4 * r + 2];
-      }
-    }
+    for (std::int32_t k = s.slot_start[q]; k < s.slot_start[q + 1]; ++k)
+      add_slot(k, static_cast<std::size_t>(s.slot_particle[k]), f.fx.data(), f.fy.data(),
+               f.tau.data());
     if (then) for_block_runs(s, q, n, *then);
     return;
   }
   // the same additions into the slot, at the particle's local index
-  for (std::int32_t k = s.slot_start[q]; k < s.slot_start[q + 1]; ++k) {
-    const auto l = static_cast<std::size_t>(s.slot_local[k]);
-    const auto r = static_cast<std::size_t>(k);
-    if (f.disks) {
-      out->fx[l] += c[2 * r];
-      out->fy[l] += c[2 * r + 1];
-    } else {
-      out->fx[l] += c[4 * r];
-      out->fy[l] += c[4 * r + 1];
-      out->tau[l] += c[4 * r + 2];
-    }
-  }
+  for (std::int32_t k = s.slot_start[q]; k < s.slot_start[q + 1]; ++k)
+    add_slot(k, static_cast<std::size_t>(s.slot_local[k]), out->fx, out->fy, out->tau);
   if (!then) return;
   struct Off { // (the arrays of N again after the pass, also if it throws)
     ForceField::View& v;
