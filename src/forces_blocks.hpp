@@ -39,7 +39,7 @@ void rod_range(std::size_t k0, std::size_t k1, const std::int32_t* I, const std:
 // Rows [0, m) of sums (width w: 2 or 4) copied into the columns fx, fy and, for w = 4, tau,
 // and set to zero: ForceField::pair_sums and block_sums hold zeros between evaluations (made
 // so, and every row a kernel sums into is taken in the same evaluation), so no pass of its own
-// clears them (3.6% of a disk step at N = 262,144 was memset).
+// clears them (at N = 262,144, 2% of a disk run was their memset).
 void take_rows(double* sums, std::size_t m, std::size_t w, double* fx, double* fy, double* tau);
 
 // The split brought up to date with the list (at rebuilds only), the slot and scratch arrays
