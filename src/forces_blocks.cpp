@@ -65,17 +65,19 @@ bool inner(const BlockSplit& s, std::size_t q, std::size_t T) {
 }
 
 // One thread's share: its blocks in order, each followed by the groups it completes whose
-// other block is this thread's too, and by the blocks whose forces are then final (their
-// data still in cache). Blocks with a group across threads wait for the second phase.
+// other block is this thread's too, and (with `finish`) by the blocks whose forces are then
+// final (their data still in cache). Blocks with a group across threads wait for the second
+// phase; without `finish` every block waits (team_sweep's second stage).
 void run_share(std::size_t t, std::size_t T, const Particles& p, ImageBox b, ForceField& f,
-               const ChunkPass* then) {
+               ForceTotals* tally, const ChunkPass* then, bool finish = true) {
   const BlockSplit& s = f.split;
   const std::size_t B = s.blocks;
   for (std::size_t k = first_block(t, T, B); k < first_block(t + 1, T, B); ++k) {
-    run_block(k, t, p, b, f, f.tally.data());
+    run_block(k, t, p, b, f, tally);
     for (auto g = static_cast<std::size_t>(s.hi_start[k]);
          g < static_cast<std::size_t>(s.hi_start[k + 1]); ++g)
-      if (!across_threads(s, g, T)) run_group(g, b, f, f.tally.data()); // hi = k is this thread's
+      if (!across_threads(s, g, T)) run_group(g, b, f, tally); // hi = k is this thread's
+    if (!finish) continue;
     for (std::int32_t r = s.fin_start[k]; r < s.fin_start[k + 1]; ++r) {
       const auto q = static_cast<std::size_t>(s.fin_block[r]);
       if (inner(s, q, T)) finish_block(q, p.size(), f, then);
@@ -83,40 +85,67 @@ void run_share(std::size_t t, std::size_t T, const Particles& p, ImageBox b, For
   }
 }
 
-// T > 1 threads: each its share, then (if any group is across threads) those groups after one
-// barrier and the blocks that waited for them.
-void run_team(std::size_t T, const Particles& p, ImageBox b, ForceField& f, const ChunkPass* then) {
+// Whether any group's two blocks are on different threads: the same answer on every thread.
+bool any_across(const BlockSplit& s, std::size_t T) {
+  for (std::size_t g = 0; g < s.groups(); ++g)
+    if (across_threads(s, g, T)) return true;
+  return false;
+}
+
+// This thread's part of a team of T inside a parallel region. A team smaller than asked for
+// (e.g. inside another parallel region): thread 0 runs every thread's part in turn, so the
+// work and its order stay those of T threads.
+struct TeamPart {
+  std::size_t T, team, me;
+  explicit TeamPart(std::size_t threads)
+      : T(threads), team(static_cast<std::size_t>(omp_get_num_threads())),
+        me(static_cast<std::size_t>(omp_get_thread_num())) {}
+  template <class F> void each(F&& fn) const {
+    if (team == T)
+      fn(me);
+    else if (me == 0)
+      for (std::size_t t = 0; t < T; ++t) fn(t);
+  }
+};
+
+// Every thread of the team: the groups across threads (no two share a slot, so any thread, any
+// order), then a barrier (the end of the loop).
+void run_cross_groups(std::size_t T, ImageBox b, ForceField& f, ForceTotals* tally) {
   const BlockSplit& s = f.split;
-  const std::size_t n = p.size(), B = s.blocks, G = s.groups();
-  // groups across threads: the same answer on every thread of the team
-  bool across = false;
-  for (std::size_t g = 0; g < G && !across; ++g) across = across_threads(s, g, T);
+  const std::size_t G = s.groups();
+#pragma omp for schedule(dynamic, 1)
+  for (std::size_t g = 0; g < G; ++g)
+    if (across_threads(s, g, T)) run_group(g, b, f, tally);
+}
+
+// Thread t's blocks finished in order: those that waited for the groups across threads, or
+// (all) every one.
+void finish_band(std::size_t t, std::size_t T, std::size_t n, ForceField& f, const ChunkPass* then,
+                 bool all) {
+  const BlockSplit& s = f.split;
+  for (std::size_t q = first_block(t, T, s.blocks); q < first_block(t + 1, T, s.blocks); ++q)
+    if (all || !inner(s, q, T)) finish_block(q, n, f, then);
+}
+
+// T > 1 threads: each its share, then (if any group is across threads) those groups after one
+// barrier and the blocks that waited for them, each on the thread that ran it.
+void run_team(std::size_t T, const Particles& p, ImageBox b, ForceField& f, const ChunkPass* then) {
+  const bool across = any_across(f.split, T);
 #pragma omp parallel num_threads(static_cast<int>(T))
   {
-    // (a team smaller than asked for, e.g. inside another parallel region: thread 0 runs every
-    // share, so the work and its order stay those of T threads)
-    const auto team = static_cast<std::size_t>(omp_get_num_threads());
-    const auto me = static_cast<std::size_t>(omp_get_thread_num());
-    if (team == T) {
-      run_share(me, T, p, b, f, then);
-    } else if (me == 0) {
-      for (std::size_t t = 0; t < T; ++t) run_share(t, T, p, b, f, then);
-    }
+    const TeamPart part(T);
+    part.each([&](std::size_t t) { run_share(t, T, p, b, f, f.tally.data(), then); });
     if (across) {
 #pragma omp barrier
-      // the groups across threads: no two share a slot, so any thread, any order
-#pragma omp for schedule(dynamic, 1)
-      for (std::size_t g = 0; g < G; ++g)
-        if (across_threads(s, g, T)) run_group(g, b, f, f.tally.data());
-      // then the blocks that waited for them, each on the thread that ran it
-      for (std::size_t t = 0; t < T; ++t) {
-        if (team == T && t != me) continue;
-        if (team != T && me != 0) break;
-        for (std::size_t q = first_block(t, T, B); q < first_block(t + 1, T, B); ++q)
-          if (!inner(s, q, T)) finish_block(q, n, f, then);
-      }
+      run_cross_groups(T, b, f, f.tally.data());
+      part.each([&](std::size_t t) { finish_band(t, T, p.size(), f, then, false); });
     }
   }
+}
+
+bool any_crossed(const std::vector<ForceTotals>& tallies) {
+  return std::any_of(tallies.begin(), tallies.end(),
+                     [](const ForceTotals& t) { return t.crossed > 0; });
 }
 
 } // namespace
@@ -305,6 +334,49 @@ void collect_tallies(const std::vector<ForceTotals>& tallies, ForceTotals& tot) 
   }
 }
 
+// Both evaluations of a Heun step on T > 1 threads in one parallel region (forces_blocks.hpp).
+// The first stage is run_team's. Then each thread runs its blocks' second-stage forces and the
+// groups between them at once, since they read only its own blocks' predicted positions, but
+// finishes none yet. After a barrier every block is predicted, so `stop` and the first stage's
+// blow-ups are known, the same on every thread. Only then do the groups across the threads and
+// the correctors run, so a stopped step has no block to take back. The tasks and their sums are
+// run_team's, twice: the bits of two evaluations.
+bool team_sweep(const Particles& p, const Box& box1, const Box& box2, const NeighborList& nl,
+                ForceField& f, ForceTotals& tot1, ForceTotals& tot2, const OneSweepPasses& pass) {
+  tot1 = ForceTotals{};
+  tot2 = ForceTotals{};
+  prepare_blocks(p, nl, f);
+  const auto T = static_cast<std::size_t>(f.threads);
+  const std::size_t n = p.size();
+  const bool across = any_across(f.split, T);
+  f.tally2.assign(f.tally.size(), ForceTotals{});
+  const ImageBox b1 = box1.image(), b2 = box2.image();
+  bool go = false;
+#pragma omp parallel num_threads(static_cast<int>(T))
+  {
+    const TeamPart part(T);
+    part.each([&](std::size_t t) { run_share(t, T, p, b1, f, f.tally.data(), &pass.first); });
+    if (across) {
+#pragma omp barrier
+      run_cross_groups(T, b1, f, f.tally.data());
+      part.each([&](std::size_t t) { finish_band(t, T, n, f, &pass.first, false); });
+    }
+    part.each(
+        [&](std::size_t t) { run_share(t, T, p, b2, f, f.tally2.data(), nullptr, false); });
+#pragma omp barrier
+    const bool on = !pass.stop->load(std::memory_order_relaxed) && !any_crossed(f.tally);
+    if (on) {
+      if (across) run_cross_groups(T, b2, f, f.tally2.data());
+      part.each([&](std::size_t t) { finish_band(t, T, n, f, &pass.second, true); });
+    }
+    if (part.me == 0) go = on;
+  }
+  collect_tallies(f.tally, tot1);
+  if (!go) return false;
+  collect_tallies(f.tally2, tot2);
+  return true;
+}
+
 } // namespace detail
 
 bool uses_blocks(const ForceField& f, std::size_t n) {
@@ -320,7 +392,7 @@ void compute_forces_blocks(const Particles& p, const Box& box, const NeighborLis
   // one thread: the share alone, without a parallel region, whose join libgomp ends with a
   // system call (3-6% of a step at N = 16384 here: docs/performance.md, session 15)
   if (T == 1)
-    run_share(0, 1, p, b, f, then);
+    run_share(0, 1, p, b, f, f.tally.data(), then);
   else
     run_team(T, p, b, f, then);
   collect_tallies(f.tally, tot);

@@ -1,7 +1,8 @@
 #pragma once
 // The tasks of an evaluation by blocks (block_split.hpp), shared by the schedules that run them:
-// one evaluation on any number of threads (forces_blocks.cpp) and both evaluations of a Heun
-// step in one sweep on one thread (forces_one_sweep.cpp). Private to src/.
+// one evaluation on any number of threads (forces_blocks.cpp), both evaluations of a Heun step
+// in one sweep on one thread (forces_one_sweep.cpp) and in one parallel region on several
+// (team_sweep, forces_blocks.cpp). Private to src/.
 //
 // A task writes only its own block's particles (forces, spine directions), its own slots and
 // its own tally, and every sum has a fixed order, so the schedule changes no bit as long as
@@ -65,5 +66,12 @@ void finish_block(std::size_t q, std::size_t n, ForceField& f, const ChunkPass* 
 
 // The blow-ups of every task into tot: counted, and the first one in task order.
 void collect_tallies(const std::vector<ForceTotals>& tallies, ForceTotals& tot);
+
+// compute_forces_one_sweep on f.threads > 1 threads: both evaluations in one parallel region,
+// each thread's second-stage blocks right behind its first-stage finishes, the correctors only
+// once every block is predicted (forces_blocks.cpp). A stopped step has had no `second` (so no
+// `undo`).
+bool team_sweep(const Particles& p, const Box& box1, const Box& box2, const NeighborList& nl,
+                ForceField& f, ForceTotals& tot1, ForceTotals& tot2, const OneSweepPasses& pass);
 
 } // namespace shearjam::detail

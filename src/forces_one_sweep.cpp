@@ -84,7 +84,7 @@ struct Sweep {
     }
     stage[k].state[q] = kFinished;
     if (k == 1) return;
-    stopped = stopped || crossed || *pass.stop;
+    stopped = stopped || crossed || pass.stop->load(std::memory_order_relaxed);
     if (!stopped) run(1, q);
   }
 
@@ -176,7 +176,7 @@ void choose_order(ForceField& f) {
 bool compute_forces_one_sweep(const Particles& p, const Box& box1, const Box& box2,
                               const NeighborList& nl, ForceField& f, ForceTotals& tot1,
                               ForceTotals& tot2, const OneSweepPasses& pass) {
-  if (f.threads != 1) throw std::logic_error("compute_forces_one_sweep: one thread only");
+  if (f.threads > 1) return team_sweep(p, box1, box2, nl, f, tot1, tot2, pass);
   tot1 = ForceTotals{};
   tot2 = ForceTotals{};
   prepare_blocks(p, nl, f);

@@ -96,7 +96,7 @@ void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample
   // arrays theta0, w1, w2 (+6% for disks at N = 16384: docs/performance.md, session 16).
   s.spin = disks_ && pure_rate_ == 0.0;
   s.w1 = disk_spin(rate);
-  if (one_sweep_ && threads_ == 1 && s.test.ok && uses_blocks(f_, p.size())) {
+  if (one_sweep_ && s.test.ok && uses_blocks(f_, p.size())) {
     std::int64_t moved = 0;
     ++sweeps_;
     if (one_sweep(p, box, nl, n, s, rate, moved)) return;
@@ -168,6 +168,17 @@ namespace {
 constexpr std::size_t kRateScratch = 512;
 
 } // namespace
+
+// A corrector's counts summed over the runs of chunks it is called on, from any number of
+// threads at once.
+struct Heun::SharedTally {
+  std::atomic<std::int64_t> bad{0}, out{0}, over{0};
+  void add(const Tally& t) {
+    if (t.bad > 0) bad.fetch_add(static_cast<std::int64_t>(t.bad), std::memory_order_relaxed);
+    if (t.out > 0) out.fetch_add(static_cast<std::int64_t>(t.out), std::memory_order_relaxed);
+    if (t.over > 0) over.fetch_add(t.over, std::memory_order_relaxed);
+  }
+};
 
 void Heun::wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g,
                         const NeighborList::MoveTest* next, std::int64_t& count) {
@@ -293,22 +304,20 @@ void Heun::second_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n
   // left the primary cell and of those over the list's threshold (exact integer counts, in any
   // order).
   const double rate2 = shear_ ? rate_at(n + 1) : 0.0;
-  std::atomic<std::int64_t> nonfinite{0}, outside{0}, over{0};
+  SharedTally tally;
   const double w2 = disk_spin(rate2);
   compute_forces_then(p, box, nl, f_, tot_, [&](std::size_t b, std::size_t e) {
     Tally t;
     correct(p, nl, s, rate2, w2, counted, b, e, t);
-    if (t.bad > 0) nonfinite.fetch_add(static_cast<std::int64_t>(t.bad), std::memory_order_relaxed);
-    if (t.out > 0) outside.fetch_add(static_cast<std::int64_t>(t.out), std::memory_order_relaxed);
-    if (t.over > 0) over.fetch_add(t.over, std::memory_order_relaxed);
+    tally.add(t);
   });
   clear_turned(); // (after a stopped one-sweep step: every angle is turned now)
   record_turn(p, s, w2, n);
   check_crossed(n);
-  std::int64_t count = over.load();
-  if (outside.load() > 0) // the (rare) particles that left the cell
+  std::int64_t count = tally.over.load();
+  if (tally.out.load() > 0) // the (rare) particles that left the cell
     wrap_outside(p, box, nl, g1, counted, count);
-  if (nonfinite > 0) throw_nonfinite(n);
+  if (tally.bad.load() > 0) throw_nonfinite(n);
   carry(nl, n, counted, count);
 }
 
@@ -342,18 +351,23 @@ void Heun::throw_nonfinite(std::int64_t n) const {
 bool Heun::one_sweep(Particles& p, Box& box, NeighborList& nl, std::int64_t n, const Second& s,
                      double rate, std::int64_t& moved) {
   const double rate2 = shear_ ? rate_at(n + 1) : 0.0, w2 = disk_spin(rate2);
-  bool stop = false;
-  Tally tally;
+  std::atomic<bool> stop{false};
+  std::atomic<std::int64_t> moved_sum{0};
+  SharedTally tally;
   // the next step's test is this one: the sweep goes on only while the list stays valid
   const NeighborList::MoveTest* counted = carry_count_ ? &s.test : nullptr;
-  // the passes of step() and second_stage(), element-wise
+  // the passes of step() and second_stage(), element-wise (on several threads at once when
+  // threads_ > 1)
   const auto first = [&](std::size_t b, std::size_t e) {
     const std::int64_t m = first_pass(p, nl, s, rate, b, e);
-    moved += m;
-    stop = stop || m > 0; // the list is rebuilt at the predicted state: second_stage
+    if (m == 0) return;
+    moved_sum.fetch_add(m, std::memory_order_relaxed);
+    stop.store(true, std::memory_order_relaxed); // the list is rebuilt at the predicted state
   };
   const auto second = [&](std::size_t b, std::size_t e) {
-    correct(p, nl, s, rate2, w2, counted, b, e, tally);
+    Tally t;
+    correct(p, nl, s, rate2, w2, counted, b, e, t);
+    tally.add(t);
   };
   // back to the predicted state; the disks' common turn cannot be taken back exactly, but it
   // depends on the two rates alone, so those angles are marked and second_stage skips them
@@ -369,8 +383,10 @@ bool Heun::one_sweep(Particles& p, Box& box, NeighborList& nl, std::int64_t n, c
     }
   };
   ForceTotals tot2;
-  if (!compute_forces_one_sweep(p, box, s.b1, nl, f_, tot_, tot2, {first, second, undo, &stop}))
-    return false;
+  const bool done =
+      compute_forces_one_sweep(p, box, s.b1, nl, f_, tot_, tot2, {first, second, undo, &stop});
+  moved += moved_sum.load();
+  if (!done) return false;
   // what second_stage does around its evaluation: the box after the step, the list's decision
   // (valid: no rebuild), the blow-up checks and the wraps
   box.Lx = s.b1.Lx;
@@ -380,9 +396,10 @@ bool Heun::one_sweep(Particles& p, Box& box, NeighborList& nl, std::int64_t n, c
   record_turn(p, s, w2, n);
   tot_ = tot2;
   check_crossed(n);
-  if (tally.out > 0) wrap_outside(p, box, nl, s.g1, counted, tally.over);
-  if (tally.bad > 0) throw_nonfinite(n);
-  carry(nl, n, counted, tally.over);
+  std::int64_t over = tally.over.load();
+  if (tally.out.load() > 0) wrap_outside(p, box, nl, s.g1, counted, over);
+  if (tally.bad.load() > 0) throw_nonfinite(n);
+  carry(nl, n, counted, over);
   return true;
 }
 

@@ -2,6 +2,7 @@
 // The pair loop: elastic forces, torques, energy, elastic stress and contact counts over the
 // neighbour list, written once. The shape (disk or rod) is chosen at run time, once per call,
 // and compiled into separate loops so no branch or virtual call sits inside the pair loop.
+#include <atomic>
 #include <cstdint>
 #include <vector>
 
@@ -187,18 +188,20 @@ struct OneSweepPasses {
   ChunkPass first;  // after a block's first-stage forces are final (Heun: its predictor)
   ChunkPass second; // after its second-stage forces are final (Heun: its corrector)
   ChunkPass undo;   // takes a block that has had `second` back to where `first` left it
-  const bool* stop; // set by `first` when the second stage must not go on
+  const std::atomic<bool>* stop; // set by `first` when the second stage must not go on
 };
 
-// Both forces-only evaluations of a Heun step by blocks in one sweep, on one thread
-// (f.threads = 1; forces_one_sweep.cpp): the first at box1 and the positions `first` finds,
-// the second at box2 and the positions `first` leaves, each block's second-stage tasks as soon
-// as they can run (its predicted neighbours' positions ready), so that its data is read from
-// memory once per step. The same bits as compute_forces_then(box1, first) followed by
-// compute_forces_then(box2, second). Returns false when the second stage did not complete:
-// `stop` was set, or spines crossed in the first (tot1.crossed > 0); then every block has had
-// `first`, the blocks that had `second` have had `undo`, and the caller continues as after
-// the first evaluation. The list must be valid for both stages (the caller's test).
+// Both forces-only evaluations of a Heun step by blocks in one sweep: the first at box1 and
+// the positions `first` finds, the second at box2 and the positions `first` leaves. On one
+// thread (forces_one_sweep.cpp) each block's second-stage tasks run as soon as they can (its
+// predicted neighbours' positions ready), so that its data is read from memory once per step.
+// On f.threads > 1 (team_sweep, forces_blocks.cpp) both run in one parallel region, with one
+// fork and join per step instead of two. The same bits as compute_forces_then(box1, first)
+// followed by compute_forces_then(box2, second). Returns false when the second stage did not
+// complete: `stop` was set, or spines crossed in the first (tot1.crossed > 0); then every block
+// has had `first`, the blocks that had `second` have had `undo`, and the caller continues as
+// after the first evaluation. `first` and `second` may run on several threads at once. The
+// list must be valid for both stages (the caller's test).
 bool compute_forces_one_sweep(const Particles& p, const Box& box1, const Box& box2,
                               const NeighborList& nl, ForceField& f, ForceTotals& tot1,
                               ForceTotals& tot2, const OneSweepPasses& pass);

@@ -105,8 +105,9 @@ public:
     f_.threads = threads_;
   }
   int threads() const { return threads_; }
-  // Whether step() may run both evaluations in one sweep (one thread, by blocks:
-  // compute_forces_one_sweep; on by default). The same bits either way; off for comparisons.
+  // Whether step() may run both evaluations in one sweep (by blocks, compute_forces_one_sweep:
+  // on one thread a sweep, on several one parallel region; on by default). The same bits either
+  // way; off for comparisons.
   void set_one_sweep(bool on) { one_sweep_ = on; }
   // Whether such a sweep keeps each block's forces in in-flight scratch (ForceField::ring) rather
   // than in the arrays of N (on by default). The same bits either way; off for comparisons.
@@ -176,6 +177,7 @@ private:
     std::size_t bad = 0, out = 0;
     std::int64_t over = 0;
   };
+  struct SharedTally; // Tally from several threads at once (integrator.cpp)
   // The count carried from the corrector of step `step` - 1 (set_carry_count).
   struct Carried {
     bool valid = false;

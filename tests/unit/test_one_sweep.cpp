@@ -1,7 +1,8 @@
-// Heun::step on one thread by blocks runs both evaluations in one sweep
-// (compute_forces_one_sweep): the same bits as the two evaluations one after the other
-// (set_one_sweep(false)), list rebuilds at the predicted state (the sweep stopped and taken
-// back) and wraps through the boundary included, and the same blow-up reports.
+// Heun::step by blocks runs both evaluations in one sweep (compute_forces_one_sweep: on one
+// thread a sweep over the blocks, on several one parallel region, team_sweep): the same bits as
+// the two evaluations one after the other (set_one_sweep(false)), list rebuilds at the
+// predicted state (the sweep stopped, and on one thread taken back) and wraps through the
+// boundary included, and the same blow-up reports.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -43,14 +44,17 @@ Twins twins(System& s, std::size_t block) {
 } // namespace
 
 // Small blocks (512 particles: 18 blocks, each a strip half the box high: twins), and the default
-// ones (two blocks).
+// ones (two blocks), on 1, 2 and 3 threads (3: with two blocks, a thread without one).
 TEST(OneSweep, SameBitsAsTwoEvaluations) {
   int interleaved = 0; // steps whose sweep took the blocks out of turn (choose_order)
+  for (int threads : {1, 2, 3})
   for (int variant : {0, 1, 2, 3}) {
     for (std::size_t block : {std::size_t{512}, kBlockParticles}) {
       System s = testing_support::step_variant(variant, 1e-3);
       ASSERT_EQ(s.heun.threads(), 1);
       Twins t = twins(s, block);
+      t.h1.set_threads(threads);
+      t.h2.set_threads(threads);
       auto &p1 = t.p1, &p2 = t.p2;
       auto &b1 = t.b1, &b2 = t.b2;
       auto &n1 = t.n1, &n2 = t.n2;
@@ -64,7 +68,8 @@ TEST(OneSweep, SameBitsAsTwoEvaluations) {
         const std::vector<std::int32_t>& order = h1.forces().sweep_order;
         interleaved += !std::is_sorted(order.begin(), order.end());
       }
-      const std::string what = std::to_string(variant) + ", block " + std::to_string(block);
+      const std::string what = std::to_string(variant) + ", block " + std::to_string(block) +
+                               ", " + std::to_string(threads) + " threads";
       EXPECT_EQ(builds_differ, 0) << what;
       // most steps ran in one sweep, and some were stopped for a rebuild
       EXPECT_GT(h1.sweeps(), 250u) << what;
@@ -79,8 +84,9 @@ TEST(OneSweep, SameBitsAsTwoEvaluations) {
 
 // Two rods with crossed spines in one block, or in two: the one-sweep step throws the report of
 // the two evaluations (the first stage's pair), also when the crossing is found in a block
-// whose neighbours have begun their second stage.
+// whose neighbours have begun their second stage, on one thread and on two.
 TEST(OneSweep, BlowUpReportedAsByTwoEvaluations) {
+  for (int threads : {1, 2})
   for (std::size_t at : {std::size_t{2}, std::size_t{700}}) {
     std::string report[2];
     for (int one : {0, 1}) {
@@ -95,6 +101,7 @@ TEST(OneSweep, BlowUpReportedAsByTwoEvaluations) {
       NeighborList nl(0.3);
       Heun h(0.05, 1e-3, p);
       h.set_blocks(0, 256);
+      h.set_threads(threads);
       h.set_one_sweep(one == 1);
       try {
         h.step(p, box, nl, 0, nullptr);
