@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(shearjam VERSION 0.3.16 LANGUAGES C CXX)
+project(shearjam VERSION 0.3.17 LANGUAGES C CXX)
 
 option(SHEARJAM_BUILD_TESTS "Build the unit and validation tests" ON)
 option(SHEARJAM_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
@@ -58,6 +58,7 @@ add_library(shearjam_core
   src/trig.cpp
   src/integrator.cpp
   src/heun_loops.cpp
+  src/move_bound.cpp
   src/sampler.cpp
   src/fire.cpp
   src/line_contacts.cpp

@@ -5,7 +5,7 @@
 // (> 1: B is faster) and each side's median ns per particle-step. Pin it (taskset -c 1).
 //   shearjam_bench_ab A.gsd B.gsd N ALPHA PHI [ROUNDS (16)] [STEPS per chunk] [THREADS (1)]
 //                     [two-evaluations-A | fresh-count-A | arrays-A | no-ring-A |
-//                      turn-each-step-A | one-level-A]
+//                      turn-each-step-A | one-level-A | no-move-bound-A]
 // Both step as shearjam run does (Heun::set_carry_count, System::advance_unsampled), unless:
 // two-evaluations-A: A's steps run their two evaluations one after the other, B's in one sweep
 // (Heun::set_one_sweep; one thread by blocks only), the same bits: pass the same state twice.
@@ -19,6 +19,8 @@
 // (System::advance_unsampled: the disks' common turn once per call; the same bits).
 // one-level-A: A's neighbour list has one level (margin 0), B's two (the default margin: the
 // forces read only the active pairs; the same bits).
+// no-move-bound-A: A's predictor always counts, B's skips the count where the move bound
+// proves it 0 (Heun::set_move_bound; the same bits: pass the same state twice).
 // STEPS defaults to 2e7 / N (about half a second of disks). Rate 1e-4, the rest the defaults
 // of shearjam run; 100 warm-up steps each.
 #include <algorithm>
@@ -39,7 +41,7 @@ int main(int argc, char** argv) {
   if (argc < 6) {
     std::fprintf(stderr, "usage: shearjam_bench_ab A.gsd B.gsd N ALPHA PHI [ROUNDS] [STEPS] "
                          "[THREADS] [two-evaluations-A | fresh-count-A | arrays-A | no-ring-A | "
-                         "turn-each-step-A | one-level-A]\n");
+                         "turn-each-step-A | one-level-A | no-move-bound-A]\n");
     return 2;
   }
   const long N = std::atol(argv[3]);
@@ -50,10 +52,13 @@ int main(int argc, char** argv) {
   const std::string mode = argc > 9 ? argv[9] : "";
   const bool two_a = mode == "two-evaluations-A", fresh_a = mode == "fresh-count-A",
              arrays_a = mode == "arrays-A", no_ring_a = mode == "no-ring-A",
-             each_a = mode == "turn-each-step-A", one_level_a = mode == "one-level-A";
-  if (argc > 9 && !two_a && !fresh_a && !arrays_a && !no_ring_a && !each_a && !one_level_a) {
+             each_a = mode == "turn-each-step-A", one_level_a = mode == "one-level-A",
+             no_bound_a = mode == "no-move-bound-A";
+  if (argc > 9 && !two_a && !fresh_a && !arrays_a && !no_ring_a && !each_a && !one_level_a &&
+      !no_bound_a) {
     std::fprintf(stderr, "bench_ab: the 9th argument must be two-evaluations-A, fresh-count-A, "
-                         "arrays-A, no-ring-A, turn-each-step-A or one-level-A\n");
+                         "arrays-A, no-ring-A, turn-each-step-A, one-level-A or "
+                         "no-move-bound-A\n");
     return 2;
   }
   if (N < 1 || rounds < 1 || steps < 1 || threads < 1) {
@@ -67,6 +72,7 @@ int main(int argc, char** argv) {
   if (no_ring_a) a.heun.set_force_ring(false);
   if (fresh_a) a.heun.set_carry_count(false);
   if (arrays_a) a.heun.set_species_tables(false);
+  if (no_bound_a) a.heun.set_move_bound(false);
   if (one_level_a) a.nlist = NeighborList(a.nlist.skin(), 0.0); // (built at the first step)
   for (System* x : s) {
     x->set_threads(threads);
@@ -94,5 +100,8 @@ int main(int argc, char** argv) {
               "median %.3f, mean %.3f, range %.3f-%.3f (%d rounds of %ld steps)\n",
               N, alpha, threads, median(ns[0]), median(ns[1]), median(ratio), mean, *lo, *hi,
               rounds, steps);
+  std::printf("predictor counts skipped by the move bound: A %llu, B %llu\n",
+              static_cast<unsigned long long>(a.heun.counts_skipped()),
+              static_cast<unsigned long long>(b.heun.counts_skipped()));
   return 0;
 }

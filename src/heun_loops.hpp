@@ -21,16 +21,21 @@ inline double disk_spin(double rate) {
   return -rate * drag_f_e(0.0, 0.0) + 0.0;
 }
 
+// (MoveLimits: integrator.hpp)
 // overdamped_velocities of particles [b, e), into vx[0 .. e - b) (and vy, w): pure shear at
-// pure_rate (box units) when it is not 0, else simple shear at `rate`.
-void velocities_chunk(const Particles& p, const Mobility& m, const ForceField& f, double rate,
-                      double pure_rate, std::size_t b, std::size_t e, double* vx, double* vy,
-                      double* w);
+// pure_rate (box units) when it is not 0, else simple shear at `rate`. With lim (simple shear
+// only; ignored under pure shear), also how many of them exceed its limits, else 0. The
+// velocities are the same bits either way.
+std::size_t velocities_chunk(const Particles& p, const Mobility& m, const ForceField& f,
+                             double rate, double pure_rate, std::size_t b, std::size_t e,
+                             double* vx, double* vy, double* w, const MoveLimits* lim = nullptr);
 
 // Simple shear of disks (f.disks): the translational velocities of velocities_chunk for
-// particles [b, e), the same bits, without w (the caller turns the angles itself).
-void disk_velocities(const Particles& p, const Mobility& m, const ForceField& f, double rate,
-                     std::size_t b, std::size_t e, double* vx, double* vy);
+// particles [b, e), the same bits, without w (the caller turns the angles itself); lim as
+// there.
+std::size_t disk_velocities(const Particles& p, const Mobility& m, const ForceField& f,
+                            double rate, std::size_t b, std::size_t e, double* vx, double* vy,
+                            const MoveLimits* lim = nullptr);
 
 // Predictor q0 = q, q = lambda (q + dt v); corrector q = lambda q0 + h (lambda v1 + v2), h =
 // dt/2. lambda = L(n+1)/L(n) is the box's change over the step: Heun for the box coordinate

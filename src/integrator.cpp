@@ -1,9 +1,11 @@
 #include "shearjam/integrator.hpp"
 
+#include <algorithm>
 #include <atomic>
 #include <fmt/format.h>
 
 #include "heun_loops.hpp"
+#include "move_bound.hpp"
 #include "shearjam/parallel.hpp"
 
 namespace shearjam {
@@ -37,6 +39,8 @@ Heun::Heun(double dt, const Flow& flow, const Particles& p)
   if (disks_ && pure_rate_ == 0.0) pending_turns_.reserve(kMaxPendingTurns);
   for (auto* v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_}) v->assign(n, 0.0);
   outside_.assign((n + kParticleChunk - 1) / kParticleChunk, 0);
+  below_.assign(outside_.size(), 0);
+  for (std::size_t i = 0; i < n; ++i) amax_ = std::max(amax_, p.a[i]);
 }
 
 void Heun::set_species_tables(bool on) {
@@ -71,6 +75,12 @@ double Heun::first_setup(Particles& p, Box& box, NeighborList& nl, std::int64_t 
   }
   const double g = box_strain_at(n);
   box.gamma = lees_edwards_offset(g);
+  bound_start_.on = false; // (take_count sets it)
+  // the move bound's back-off (second_setup): the steps in a row whose bound skipped nothing
+  const std::uint64_t skipped = bound_stats_.skipped.load();
+  if (bound_tried_) bound_idle_ = skipped > bound_seen_ ? 0 : bound_idle_ + 1;
+  bound_seen_ = skipped;
+  bound_tried_ = false;
   // (disks: the count reads no angle, three arrays fewer over N)
   if (!take_count(p, box, nl, g, n)) nl.update(p, box, g, disks_);
   // Under compression and pure shear, in box units the host's affine motion drops out: the
@@ -90,6 +100,7 @@ void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample
   // in cache, with no pass of its own over the particles (element-wise: the same bits)
   const double rate = first_setup(p, box, nl, n, sample);
   Second s = second_setup(p, box, nl, n);
+  bound_tried_ = s.bound;
   // Disks outside pure shear all turn at one rate and their angles enter no force: the angles
   // skip the predictor, and the corrector turns them by h (w1 + w2) from the two rates alone.
   // The same bits as the predictor and corrector on theta (lambda = 1: 1 q = q), without the
@@ -117,12 +128,29 @@ void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample
 
 std::int64_t Heun::first_pass(Particles& p, const NeighborList& nl, const Second& s, double rate,
                               std::size_t b, std::size_t e) {
-  if (s.spin)
-    disk_velocities(p, mob_, f_, rate, b, e, vx1_.data() + b, vy1_.data() + b);
-  else
-    velocities_chunk(p, mob_, f_, rate, pure_rate_, b, e, vx1_.data() + b, vy1_.data() + b,
-                     w1_.data() + b);
-  return predict(p, nl, s, b, e);
+  const MoveLimits* lim = s.bound ? &s.lim : nullptr;
+  const std::size_t far =
+      s.spin ? disk_velocities(p, mob_, f_, rate, b, e, vx1_.data() + b, vy1_.data() + b, lim)
+             : velocities_chunk(p, mob_, f_, rate, pure_rate_, b, e, vx1_.data() + b,
+                                vy1_.data() + b, w1_.data() + b, lim);
+  predict_positions(p, s, b, e);
+  if (!s.test.ok) return 0;
+  // the move bound: every particle within its limits, every chunk below the margins at the
+  // carried count, so none is over (move_bound.hpp) and the count is 0 without reading the
+  // references (at N = 262,144 they come from memory)
+  if (lim && far == 0 && all_below(b, e)) {
+    bound_stats_.skipped.fetch_add(1, std::memory_order_relaxed);
+    if (check_bound_ && nl.count_moved(s.test, p, b, e) != 0)
+      bound_stats_.failures.fetch_add(1, std::memory_order_relaxed);
+    return 0;
+  }
+  return nl.count_moved(s.test, p, b, e);
+}
+
+bool Heun::all_below(std::size_t b, std::size_t e) const {
+  for (std::size_t k = b / kParticleChunk; k * kParticleChunk < e; ++k)
+    if (below_[k] == 0) return false;
+  return true;
 }
 
 void Heun::begin(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample,
@@ -193,6 +221,7 @@ void Heun::wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g
         // (the particle and its reference move by the same lattice vector, but in rounded
         // arithmetic, so its term of the carried count is taken again)
         if (next) count -= nl.count_moved(*next, p, i, i + 1);
+        below_[k] = 0; // (moved by a lattice vector: its margin is not counted again)
         const Box::Shift sh = box.wrap(x, y);
         nl.on_wrap(i, sh.ny, sh.nx, box, g);
         p.x[i] = x;
@@ -213,13 +242,17 @@ bool Heun::take_count(const Particles& p, const Box& box, NeighborList& nl, doub
   if (!(t == c.test)) return false;
   ++counts_taken_;
   nl.update_counted(p, box, g, t, c.count);
+  // (a count > 0 rebuilt or filtered: the margins were counted against the old references)
+  if (c.margins && c.count == 0 && nl.generation() == c.generation)
+    bound_start_ = {true, c.test, c.margin};
   return true;
 }
 
 void Heun::carry(const NeighborList& nl, std::int64_t n, const NeighborList::MoveTest* next,
                  std::int64_t count) {
   if (next == nullptr) return;
-  carried_ = Carried{true, nl.generation(), n + 1, *next, count};
+  carried_ = Carried{true, nl.generation(), n + 1, *next, count, counts_margins(),
+                     NeighborList::margin_below(*next, kMoveMargin)};
 }
 
 Heun::Second Heun::second_setup(const Particles& p, const Box& box, const NeighborList& nl,
@@ -234,14 +267,28 @@ Heun::Second Heun::second_setup(const Particles& p, const Box& box, const Neighb
   // region of its own)
   s.test = nl.move_test(p, s.b1, s.g1);
   own_test(s.test);
+  // (backed off: where the particles move too fast for it, as rods at alpha = 4 and 1 in the
+  // bench's states, its checks cost 0.5% of a step for nothing, so after kBoundIdle steps
+  // without a skip it is tried only every kBoundRetry-th step until it skips again)
+  const bool backed_off = bound_idle_ >= kBoundIdle && n % kBoundRetry != 0;
+  if (bound_start_.on && shear_ && pure_rate_ == 0.0 && !backed_off) {
+    const MoveBound mb = plan_move_bound(bound_start_.test, bound_start_.margin, s.test, dt_,
+                                         rate_at(n), amax_, box.Lx, box.Ly);
+    s.bound = mb.on;
+    s.lim = mb.lim;
+  }
   return s;
+}
+
+void Heun::predict_positions(Particles& p, const Second& s, std::size_t b, std::size_t e) {
+  predict_scaled(e - b, dt_, s.lx, p.x.data() + b, x0_.data() + b, vx1_.data() + b);
+  predict_scaled(e - b, dt_, s.ly, p.y.data() + b, y0_.data() + b, vy1_.data() + b);
+  if (!s.spin) predict_scaled(e - b, dt_, 1.0, p.theta.data() + b, th0_.data() + b, w1_.data() + b);
 }
 
 std::int64_t Heun::predict(Particles& p, const NeighborList& nl, const Second& s, std::size_t b,
                            std::size_t e) {
-  predict_scaled(e - b, dt_, s.lx, p.x.data() + b, x0_.data() + b, vx1_.data() + b);
-  predict_scaled(e - b, dt_, s.ly, p.y.data() + b, y0_.data() + b, vy1_.data() + b);
-  if (!s.spin) predict_scaled(e - b, dt_, 1.0, p.theta.data() + b, th0_.data() + b, w1_.data() + b);
+  predict_positions(p, s, b, e);
   return s.test.ok ? nl.count_moved(s.test, p, b, e) : std::int64_t{0};
 }
 
@@ -256,6 +303,9 @@ void Heun::correct(Particles& p, const NeighborList& nl, const Second& s, double
                    const NeighborList::MoveTest* next, std::size_t b, std::size_t e,
                    Tally& t) const {
   const double h = 0.5 * dt_, lx = s.lx, ly = s.ly;
+  const bool margins = next != nullptr && counts_margins();
+  const NeighborList::Margin margin =
+      margins ? NeighborList::margin_below(*next, kMoveMargin) : NeighborList::Margin{};
   for (std::size_t c = b; c < e; c += kRateScratch) {
     // the second stage's rates live only from here to the corrector: in this thread's stack,
     // a few KB that stay in L1, instead of arrays of N that a large system streams through
@@ -278,8 +328,16 @@ void Heun::correct(Particles& p, const NeighborList& nl, const Second& s, double
       t.out += out;
       for (std::size_t k = c / kParticleChunk; k <= (c1 - 1) / kParticleChunk; ++k) outside_[k] = 1;
     }
-    // the next step's list test, while the corrected particles are in cache
-    if (next) t.over += nl.count_moved(*next, p, c, c1);
+    // the next step's list test, while the corrected particles are in cache, and its margins
+    // for the next predictor (c and c1 are ends of chunks: the passes run on whole chunks)
+    if (margins) {
+      std::int64_t not_below = 0;
+      t.over += nl.count_moved(*next, p, c, c1, margin, not_below);
+      for (std::size_t k = c / kParticleChunk; k * kParticleChunk < c1; ++k)
+        below_[k] = not_below == 0 ? 1 : 0;
+    } else if (next) {
+      t.over += nl.count_moved(*next, p, c, c1);
+    }
   }
 }
 

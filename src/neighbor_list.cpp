@@ -32,63 +32,69 @@ namespace {
 // box scaled by (lx, ly), dg = 0: eps_i = |r_i - Lambda r_ref,i| + a_i |dtheta_i| (the factors
 // 1 and the zero change no bit of the sheared case).
 // Typed: a_i by type (MoveTest::species), the same values as p.a.
-template <bool Typed>
-SHEARJAM_MULTIVERSION std::int64_t count_over(std::size_t b, std::size_t e, double lx, double ly,
-                                              double dg, double thresh, const Particles& p,
-                                              const double (&a_of)[2],
-                                              const double* __restrict xr,
-                                              const double* __restrict yr,
-                                              const double* __restrict thr) {
+// Tight: also how many are not below tight (< thresh: Heun's move bound, move_bound.hpp), into
+// tover; the count itself is the same expression either way.
+template <bool Typed, bool Tight>
+SHEARJAM_MULTIVERSION std::int64_t
+count_over(std::size_t b, std::size_t e, double lx, double ly, double dg, double thresh,
+           const Particles& p, const double (&a_of)[2], const double* __restrict xr,
+           const double* __restrict yr, const double* __restrict thr, double tight,
+           std::int64_t& tover) {
   const double adg = std::abs(dg);
   const double *__restrict x = p.x.data(), *__restrict y = p.y.data(),
                *__restrict th = p.theta.data(), *__restrict pa = p.a.data();
   const ByType<Typed> a(p.type.data(), a_of);
-  std::int64_t over = 0;
+  std::int64_t over = 0, tov = 0;
   for (std::size_t i = b; i < e; ++i) {
     const double dx = x[i] - lx * xr[i] - dg * yr[i];
     const double dy = y[i] - ly * yr[i];
     const double eps = std::sqrt(dx * dx + dy * dy) + a(pa, i) * (std::abs(th[i] - thr[i]) + adg);
     over += !(eps < thresh);
+    if constexpr (Tight) tov += !(eps < tight);
   }
+  if constexpr (Tight) tover += tov;
   return over;
 }
 
 // Disks (a = 0): eps_i = |dr_i|, and sqrt(d^2) < thresh exactly when d^2 < sq_bound
 // (sqrt_bound), so the same count without a square root (one per particle and count: 2-3% of
-// a disk step at N = 1024).
-SHEARJAM_MULTIVERSION std::int64_t count_over_disks(std::size_t b, std::size_t e, double lx,
-                                                    double ly, double dg, double sq_bound,
-                                                    const Particles& p,
-                                                    const double* __restrict xr,
-                                                    const double* __restrict yr) {
+// a disk step at N = 1024). Tight: d^2 against sq_tight.
+template <bool Tight>
+SHEARJAM_MULTIVERSION std::int64_t
+count_over_disks(std::size_t b, std::size_t e, double lx, double ly, double dg, double sq_bound,
+                 const Particles& p, const double* __restrict xr, const double* __restrict yr,
+                 double sq_tight, std::int64_t& tover) {
   const double *__restrict x = p.x.data(), *__restrict y = p.y.data();
-  std::int64_t over = 0;
+  std::int64_t over = 0, tov = 0;
   for (std::size_t i = b; i < e; ++i) {
     const double dx = x[i] - lx * xr[i] - dg * yr[i];
     const double dy = y[i] - ly * yr[i];
-    over += !(dx * dx + dy * dy < sq_bound);
+    const double d2 = dx * dx + dy * dy;
+    over += !(d2 < sq_bound);
+    if constexpr (Tight) tov += !(d2 < sq_tight);
   }
+  if constexpr (Tight) tover += tov;
   return over;
 }
 
 // Both levels' counts in one pass (two levels): kCandidateUnit x candidates' + active count.
-// Each is count_over's (count_over_disks') expression against its own reference state.
-template <bool Typed>
-SHEARJAM_MULTIVERSION std::int64_t count_over_both(std::size_t b, std::size_t e,
-                                                   const NeighborList::MoveTest& t,
-                                                   const Particles& p, const double* __restrict xr,
-                                                   const double* __restrict yr,
-                                                   const double* __restrict thr,
-                                                   const double* __restrict xa,
-                                                   const double* __restrict ya,
-                                                   const double* __restrict tha) {
+// Each is count_over's (count_over_disks') expression against its own reference state. Tight:
+// the particles not below either level's tight threshold.
+template <bool Typed, bool Tight>
+SHEARJAM_MULTIVERSION std::int64_t
+count_over_both(std::size_t b, std::size_t e, const NeighborList::MoveTest& t,
+                const Particles& p, const double* __restrict xr, const double* __restrict yr,
+                const double* __restrict thr, const double* __restrict xa,
+                const double* __restrict ya, const double* __restrict tha,
+                const NeighborList::Margin& tt, std::int64_t& tover) {
   const double lx = t.lx, ly = t.ly, dg = t.dg, thresh = t.thresh, adg = std::abs(dg);
   const double alx = t.a_lx, aly = t.a_ly, adg_ = t.a_dg, athresh = t.a_thresh,
                aadg = std::abs(adg_);
+  const double tight = tt.thresh, a_tight = tt.a_thresh;
   const double *__restrict x = p.x.data(), *__restrict y = p.y.data(),
                *__restrict th = p.theta.data(), *__restrict pa = p.a.data();
   const ByType<Typed> a(p.type.data(), t.a_of);
-  std::int64_t over = 0, over_a = 0;
+  std::int64_t over = 0, over_a = 0, tov = 0;
   for (std::size_t i = b; i < e; ++i) {
     const double ai = a(pa, i);
     const double dx = x[i] - lx * xr[i] - dg * yr[i];
@@ -99,27 +105,36 @@ SHEARJAM_MULTIVERSION std::int64_t count_over_both(std::size_t b, std::size_t e,
     const double ey = y[i] - aly * ya[i];
     const double eps_a = std::sqrt(ex * ex + ey * ey) + ai * (std::abs(th[i] - tha[i]) + aadg);
     over_a += !(eps_a < athresh);
+    if constexpr (Tight) tov += !(eps < tight) | !(eps_a < a_tight);
   }
+  if constexpr (Tight) tover += tov;
   return over * NeighborList::kCandidateUnit + over_a;
 }
 
+template <bool Tight>
 SHEARJAM_MULTIVERSION std::int64_t
 count_over_disks_both(std::size_t b, std::size_t e, const NeighborList::MoveTest& t,
                       const Particles& p, const double* __restrict xr,
                       const double* __restrict yr, const double* __restrict xa,
-                      const double* __restrict ya) {
+                      const double* __restrict ya, const NeighborList::Margin& tt,
+                      std::int64_t& tover) {
   const double lx = t.lx, ly = t.ly, dg = t.dg, sq = t.sq_bound;
   const double alx = t.a_lx, aly = t.a_ly, adg = t.a_dg, asq = t.a_sq_bound;
+  const double sq_tight = tt.sq, a_sq_tight = tt.a_sq;
   const double *__restrict x = p.x.data(), *__restrict y = p.y.data();
-  std::int64_t over = 0, over_a = 0;
+  std::int64_t over = 0, over_a = 0, tov = 0;
   for (std::size_t i = b; i < e; ++i) {
     const double dx = x[i] - lx * xr[i] - dg * yr[i];
     const double dy = y[i] - ly * yr[i];
-    over += !(dx * dx + dy * dy < sq);
+    const double d2 = dx * dx + dy * dy;
+    over += !(d2 < sq);
     const double ex = x[i] - alx * xa[i] - adg * ya[i];
     const double ey = y[i] - aly * ya[i];
-    over_a += !(ex * ex + ey * ey < asq);
+    const double e2 = ex * ex + ey * ey;
+    over_a += !(e2 < asq);
+    if constexpr (Tight) tov += !(d2 < sq_tight) | !(e2 < a_sq_tight);
   }
+  if constexpr (Tight) tover += tov;
   return over * NeighborList::kCandidateUnit + over_a;
 }
 
@@ -240,29 +255,63 @@ NeighborList::MoveTest NeighborList::move_test(const Particles& p, const Box& bo
   return t;
 }
 
+template <bool WithMargin>
 std::int64_t NeighborList::count_level(const MoveTest& t, const Reference& r, double lx,
                                        double ly, double dg, double thresh, double sq_bound,
-                                       const Particles& p, std::size_t b, std::size_t e) const {
+                                       const Particles& p, std::size_t b, std::size_t e,
+                                       double tight, double sq_tight,
+                                       std::int64_t& tover) const {
   // disks: a_i (...) = 0 exactly for finite angles, so the same count without reading them
-  if (t.disks) return count_over_disks(b, e, lx, ly, dg, sq_bound, p, r.x.data(), r.y.data());
-  return t.species ? count_over<true>(b, e, lx, ly, dg, thresh, p, t.a_of, r.x.data(),
-                                      r.y.data(), r.th.data())
-                   : count_over<false>(b, e, lx, ly, dg, thresh, p, t.a_of, r.x.data(),
-                                       r.y.data(), r.th.data());
+  if (t.disks)
+    return count_over_disks<WithMargin>(b, e, lx, ly, dg, sq_bound, p, r.x.data(), r.y.data(),
+                                        sq_tight, tover);
+  return t.species ? count_over<true, WithMargin>(b, e, lx, ly, dg, thresh, p, t.a_of,
+                                                  r.x.data(), r.y.data(), r.th.data(), tight,
+                                                  tover)
+                   : count_over<false, WithMargin>(b, e, lx, ly, dg, thresh, p, t.a_of,
+                                                   r.x.data(), r.y.data(), r.th.data(), tight,
+                                                   tover);
+}
+
+template <bool WithMargin>
+std::int64_t NeighborList::count_with(const MoveTest& t, const Particles& p, std::size_t b,
+                                      std::size_t e, const Margin& m,
+                                      std::int64_t& tover) const {
+  if (t.active && t.candidates_pass) // the active count alone
+    return count_level<WithMargin>(t, act_, t.a_lx, t.a_ly, t.a_dg, t.a_thresh, t.a_sq_bound, p,
+                                   b, e, m.a_thresh, m.a_sq, tover);
+  if (!t.active) // one level's count
+    return count_level<WithMargin>(t, cand_, t.lx, t.ly, t.dg, t.thresh, t.sq_bound, p, b, e,
+                                   m.thresh, m.sq, tover);
+  const double *xr = cand_.x.data(), *yr = cand_.y.data(), *thr = cand_.th.data();
+  const double *xa = act_.x.data(), *ya = act_.y.data(), *tha = act_.th.data();
+  if (t.disks) return count_over_disks_both<WithMargin>(b, e, t, p, xr, yr, xa, ya, m, tover);
+  return t.species
+             ? count_over_both<true, WithMargin>(b, e, t, p, xr, yr, thr, xa, ya, tha, m, tover)
+             : count_over_both<false, WithMargin>(b, e, t, p, xr, yr, thr, xa, ya, tha, m, tover);
 }
 
 std::int64_t NeighborList::count_moved(const MoveTest& t, const Particles& p, std::size_t b,
                                        std::size_t e) const {
-  if (t.active && t.candidates_pass) // the active count alone
-    return count_level(t, act_, t.a_lx, t.a_ly, t.a_dg, t.a_thresh, t.a_sq_bound,
-                       p, b, e);
-  if (!t.active) // one level's count
-    return count_level(t, cand_, t.lx, t.ly, t.dg, t.thresh, t.sq_bound, p, b, e);
-  const double *xr = cand_.x.data(), *yr = cand_.y.data(), *thr = cand_.th.data();
-  const double *xa = act_.x.data(), *ya = act_.y.data(), *tha = act_.th.data();
-  if (t.disks) return count_over_disks_both(b, e, t, p, xr, yr, xa, ya);
-  return t.species ? count_over_both<true>(b, e, t, p, xr, yr, thr, xa, ya, tha)
-                   : count_over_both<false>(b, e, t, p, xr, yr, thr, xa, ya, tha);
+  std::int64_t unused = 0;
+  return count_with<false>(t, p, b, e, Margin{}, unused);
+}
+
+std::int64_t NeighborList::count_moved(const MoveTest& t, const Particles& p, std::size_t b,
+                                       std::size_t e, const Margin& m,
+                                       std::int64_t& not_below) const {
+  return count_with<true>(t, p, b, e, m, not_below);
+}
+
+NeighborList::Margin NeighborList::margin_below(const MoveTest& t, double fraction) {
+  // (a threshold <= 0 leaves 0: no particle is below it, as no d^2 is below 0)
+  const auto below = [&](double thresh) { return std::max(0.0, thresh * (1.0 - fraction)); };
+  Margin m;
+  m.thresh = below(t.thresh);
+  m.sq = m.thresh * m.thresh;
+  m.a_thresh = below(t.a_thresh);
+  m.a_sq = m.a_thresh * m.a_thresh;
+  return m;
 }
 
 bool NeighborList::update(const Particles& p, const Box& box, double gamma_total, bool disks) {

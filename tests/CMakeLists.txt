@@ -26,6 +26,7 @@ add_executable(shearjam_unit_tests
   unit/test_threads.cpp
   unit/test_one_sweep.cpp
   unit/test_carry_count.cpp
+  unit/test_move_bound.cpp
   unit/test_species.cpp
   unit/test_deferred_turns.cpp
   unit/test_list_count.cpp

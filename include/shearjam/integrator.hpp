@@ -3,6 +3,7 @@
 // Lees-Edwards shear, or under isotropic compression in box units (flow.hpp). The strain and
 // the box side are functions of the integer step count (gamma = n rate dt), never accumulated,
 // so they carry no round-off drift and restarts reproduce them exactly.
+#include <atomic>
 #include <cstdint>
 #include <stdexcept>
 #include <string>
@@ -54,6 +55,14 @@ struct Mobility {
 void overdamped_velocities(const Particles& p, const Mobility& m, const ForceField& f, double rate,
                            double* vx, double* vy, double* w, int threads = 1,
                            double pure_rate = 0.0);
+
+namespace detail {
+// The move bound's limits on a particle about to be predicted (src/move_bound.hpp): its
+// non-affine velocity F/A below sqrt(u2), and (rods) |w| below w, |theta| below th.
+struct MoveLimits {
+  double u2 = 0.0, w = 0.0, th = 0.0;
+};
+} // namespace detail
 
 class Heun {
 public:
@@ -145,6 +154,15 @@ public:
   std::int64_t carried_count(std::int64_t n) const {
     return carried_.valid && carried_.step == n ? carried_.count : -1;
   }
+  // The move bound (src/move_bound.hpp): chunks of particles whose predictor skipped its count
+  // of those over the list's threshold, because the carried count's margins proved it 0. With
+  // check on, each skipped count is taken anyway, and bound_failures() counts those that were
+  // not 0 (tests: a wrong bound shows there instead of as a missed rebuild).
+  std::uint64_t counts_skipped() const { return bound_stats_.skipped.load(); }
+  std::uint64_t bound_failures() const { return bound_stats_.failures.load(); }
+  void set_check_move_bound(bool on) { check_bound_ = on; }
+  // Off: the predictor always counts (the same bits; for tests and measurements).
+  void set_move_bound(bool on) { move_bound_ = on; }
   // Steps begun in one sweep, and those of them stopped before the second evaluation was done
   // (a list rebuild at the predicted state, or a blow-up), which went on as two evaluations.
   std::uint64_t sweeps() const { return sweeps_; }
@@ -170,6 +188,9 @@ private:
     NeighborList::MoveTest test;
     bool spin = false;
     double w1 = 0.0;
+    // the predictor's limits under which its count is 0 (on: the step's start has a bound)
+    bool bound = false;
+    detail::MoveLimits lim{};
   };
   // What correct() tallies: non-finite results, particles outside the primary cell, and (with
   // a test to count against) particles over the list's threshold.
@@ -185,6 +206,26 @@ private:
     std::int64_t step = 0;
     NeighborList::MoveTest test{};
     std::int64_t count = 0;
+    bool margins = false;          // its corrector also counted below_ (counts_margins)
+    NeighborList::Margin margin{}; // what below_ was counted against
+  };
+  // The carried count taken at this step's start, 0, the list unchanged: the test and margins
+  // the move bound starts from (first_setup).
+  struct BoundStart {
+    bool on = false;
+    NeighborList::MoveTest test{};
+    NeighborList::Margin margin{};
+  };
+  // Counters that passes on several threads add to (copied as values).
+  struct BoundStats {
+    std::atomic<std::uint64_t> skipped{0}, failures{0};
+    BoundStats() = default;
+    BoundStats(const BoundStats& o) : skipped(o.skipped.load()), failures(o.failures.load()) {}
+    BoundStats& operator=(const BoundStats& o) {
+      skipped = o.skipped.load();
+      failures = o.failures.load();
+      return *this;
+    }
   };
   // The first stage's setup (box sides, offset, list); returns the host shear rate.
   double first_setup(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample* sample);
@@ -193,6 +234,9 @@ private:
   // The predictor of particles [b, e); returns how many are over the list's threshold.
   std::int64_t predict(Particles& p, const NeighborList& nl, const Second& s, std::size_t b,
                        std::size_t e);
+  void predict_positions(Particles& p, const Second& s, std::size_t b, std::size_t e);
+  // Every chunk of [b, e) was found below the margins by the corrector's count (below_).
+  bool all_below(std::size_t b, std::size_t e) const;
   // step()'s pass after the first evaluation: the velocities (for disks that all turn at one
   // rate, without the angles) and the predictor of [b, e); returns predict's count.
   std::int64_t first_pass(Particles& p, const NeighborList& nl, const Second& s, double rate,
@@ -265,6 +309,25 @@ private:
   // the thread correcting it (the passes run on whole chunks); a mark left by a one-sweep
   // step's taken-back blocks only widens the scan.
   mutable std::vector<unsigned char> outside_;
+  // Per chunk: the last corrector's count found every particle a margin below the list's
+  // thresholds (NeighborList::margin_below), for the next predictor (move_bound.hpp). Written
+  // like outside_, by the thread correcting the chunk.
+  mutable std::vector<unsigned char> below_;
+  double amax_ = 0.0; // the largest spine half-length a_i (shapes are fixed)
+  bool move_bound_ = true, check_bound_ = false;
+  BoundStart bound_start_;
+  BoundStats bound_stats_;
+  // its back-off: steps in a row whose bound was on and skipped nothing, the skipped count
+  // at the last step's start, and whether that step's bound was on
+  static constexpr std::uint32_t kBoundIdle = 16, kBoundRetry = 64;
+  // The corrector counts the margins, for the next step's bound, only where the bound pays:
+  // in small systems the count it saves reads references in L1 and costs about what its checks
+  // do (at N = 256 the bound made disks 2-3% slower; docs/performance.md, session 28).
+  static constexpr std::size_t kMoveBoundMin = 1024; // particles
+  bool counts_margins() const { return move_bound_ && mob_.inv_area.size() >= kMoveBoundMin; }
+  std::uint32_t bound_idle_ = 0;
+  std::uint64_t bound_seen_ = 0;
+  bool bound_tried_ = false;
 };
 
 } // namespace shearjam

@@ -95,6 +95,17 @@ public:
   MoveTest move_test(const Particles& p, const Box& box, double gamma_total) const;
   std::int64_t count_moved(const MoveTest& t, const Particles& p, std::size_t b,
                            std::size_t e) const;
+  // Thresholds a fraction below each level's of a test (Heun's move bound, move_bound.hpp),
+  // compared as the count compares: eps < thresh (rods), d^2 < sq (disks); a_*: the active
+  // level's.
+  struct Margin {
+    double thresh = 0.0, sq = 0.0, a_thresh = 0.0, a_sq = 0.0;
+  };
+  static Margin margin_below(const MoveTest& t, double fraction);
+  // count_moved, and in the same pass how many of [b, e) are not below m in some level that
+  // count reads, added to not_below. The count is the same expression, the same bits.
+  std::int64_t count_moved(const MoveTest& t, const Particles& p, std::size_t b, std::size_t e,
+                           const Margin& m, std::int64_t& not_below) const;
   bool update_counted(const Particles& p, const Box& box, double gamma_total, const MoveTest& t,
                       std::int64_t moved);
 
@@ -201,10 +212,16 @@ private:
   // (refilter: counted in refilters(); filter: turn_directions = false reuses the build's).
   void refilter(const Particles& p, const Box& box, double gamma_total);
   void filter(const Particles& p, const Box& box, double gamma_total, bool turn_directions);
-  // One level's count over [b, e) with its test's fields (lx, ly, dg, thresh, sq_bound).
+  // One level's count over [b, e) with its test's fields (lx, ly, dg, thresh, sq_bound);
+  // WithMargin: also the particles not below (tight, sq_tight), into tover.
+  template <bool WithMargin>
   std::int64_t count_level(const MoveTest& t, const Reference& r, double lx, double ly,
                            double dg, double thresh, double sq_bound, const Particles& p,
-                           std::size_t b, std::size_t e) const;
+                           std::size_t b, std::size_t e, double tight, double sq_tight,
+                           std::int64_t& tover) const;
+  template <bool WithMargin>
+  std::int64_t count_with(const MoveTest& t, const Particles& p, std::size_t b, std::size_t e,
+                          const Margin& m, std::int64_t& tover) const;
   // The candidates' count alone (one level's), over every particle.
   std::int64_t count_candidates(const MoveTest& t, const Particles& p) const;
   // Until the next filtering, the active pairs are all the candidates (valid with any
