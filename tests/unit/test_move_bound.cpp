@@ -86,7 +86,9 @@ TEST(MoveBound, SkipsOnlyCountsOfZeroAndChangesNoBit) {
   for (const Case& c : cases) {
     const Seen seen = compare(c, 400);
     EXPECT_GT(seen.skipped, 0u) << describe(c);
-    if (c.block > 0) EXPECT_GT(seen.stopped, 2u) << describe(c);
+    if (c.block > 0) {
+      EXPECT_GT(seen.stopped, 2u) << describe(c);
+    }
   }
 }
 
