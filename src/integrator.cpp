@@ -81,6 +81,9 @@ double Heun::first_setup(Particles& p, Box& box, NeighborList& nl, std::int64_t 
   if (bound_tried_) bound_idle_ = skipped > bound_seen_ ? 0 : bound_idle_ + 1;
   bound_seen_ = skipped;
   bound_tried_ = false;
+  // this step's corrector counts the margins if the next step may try the bound
+  margins_now_ = move_bound_ && p.size() >= kMoveBoundMin &&
+                 (bound_idle_ < kBoundIdle || (n + 1) % kBoundRetry == 0);
   // (disks: the count reads no angle, three arrays fewer over N)
   if (!take_count(p, box, nl, g, n)) nl.update(p, box, g, disks_);
   // Under compression and pure shear, in box units the host's affine motion drops out: the
@@ -251,7 +254,7 @@ bool Heun::take_count(const Particles& p, const Box& box, NeighborList& nl, doub
 void Heun::carry(const NeighborList& nl, std::int64_t n, const NeighborList::MoveTest* next,
                  std::int64_t count) {
   if (next == nullptr) return;
-  carried_ = Carried{true, nl.generation(), n + 1, *next, count, counts_margins(),
+  carried_ = Carried{true, nl.generation(), n + 1, *next, count, margins_now_,
                      NeighborList::margin_below(*next, kMoveMargin)};
 }
 
@@ -303,7 +306,7 @@ void Heun::correct(Particles& p, const NeighborList& nl, const Second& s, double
                    const NeighborList::MoveTest* next, std::size_t b, std::size_t e,
                    Tally& t) const {
   const double h = 0.5 * dt_, lx = s.lx, ly = s.ly;
-  const bool margins = next != nullptr && counts_margins();
+  const bool margins = next != nullptr && margins_now_;
   const NeighborList::Margin margin =
       margins ? NeighborList::margin_below(*next, kMoveMargin) : NeighborList::Margin{};
   for (std::size_t c = b; c < e; c += kRateScratch) {

@@ -323,8 +323,9 @@ private:
   // The corrector counts the margins, for the next step's bound, only where the bound pays:
   // in small systems the count it saves reads references in L1 and costs about what its checks
   // do (at N = 256 the bound made disks 2-3% slower; docs/performance.md, session 28).
+  // Nor while the bound is backed off, except at the step before each retry.
   static constexpr std::size_t kMoveBoundMin = 1024; // particles
-  bool counts_margins() const { return move_bound_ && mob_.inv_area.size() >= kMoveBoundMin; }
+  bool margins_now_ = false; // this step's corrector counts them (first_setup)
   std::uint32_t bound_idle_ = 0;
   std::uint64_t bound_seen_ = 0;
   bool bound_tried_ = false;
