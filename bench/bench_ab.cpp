@@ -100,8 +100,11 @@ int main(int argc, char** argv) {
               "median %.3f, mean %.3f, range %.3f-%.3f (%d rounds of %ld steps)\n",
               N, alpha, threads, median(ns[0]), median(ns[1]), median(ratio), mean, *lo, *hi,
               rounds, steps);
-  std::printf("predictor counts skipped by the move bound: A %llu, B %llu\n",
+  std::printf("counts skipped by the move bound, predictor's / corrector's: A %llu / %llu, B %llu "
+              "/ %llu\n",
               static_cast<unsigned long long>(a.heun.counts_skipped()),
-              static_cast<unsigned long long>(b.heun.counts_skipped()));
+              static_cast<unsigned long long>(a.heun.corrector_counts_skipped()),
+              static_cast<unsigned long long>(b.heun.counts_skipped()),
+              static_cast<unsigned long long>(b.heun.corrector_counts_skipped()));
   return 0;
 }

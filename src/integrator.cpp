@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <limits>
 #include <fmt/format.h>
 
 #include "heun_loops.hpp"
@@ -10,6 +11,10 @@
 
 namespace shearjam {
 using namespace detail; // the per-particle loops (heun_loops.hpp)
+
+namespace {
+constexpr double kNoBound = std::numeric_limits<double>::infinity(); // (ChunkBound: unknown)
+} // namespace
 
 Mobility::Mobility(const Particles& p) : inv_area(p.size()), e(p.size()), species(species_of(p)) {
   for (std::size_t i = 0; i < p.size(); ++i) {
@@ -39,7 +44,8 @@ Heun::Heun(double dt, const Flow& flow, const Particles& p)
   if (disks_ && pure_rate_ == 0.0) pending_turns_.reserve(kMaxPendingTurns);
   for (auto* v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_}) v->assign(n, 0.0);
   outside_.assign((n + kParticleChunk - 1) / kParticleChunk, 0);
-  below_.assign(outside_.size(), 0);
+  bounds_.assign(outside_.size(), ChunkBound{{0.0, 0.0}});
+  far_.assign(outside_.size(), 0);
   for (std::size_t i = 0; i < n; ++i) amax_ = std::max(amax_, p.a[i]);
 }
 
@@ -103,7 +109,8 @@ void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample
   // in cache, with no pass of its own over the particles (element-wise: the same bits)
   const double rate = first_setup(p, box, nl, n, sample);
   Second s = second_setup(p, box, nl, n);
-  bound_tried_ = s.bound;
+  bound_tried_ = s.bound.on;
+  s.skip_counts = s.bound.on;
   // Disks outside pure shear all turn at one rate and their angles enter no force: the angles
   // skip the predictor, and the corrector turns them by h (w1 + w2) from the two rates alone.
   // The same bits as the predictor and corrector on theta (lambda = 1: 1 q = q), without the
@@ -131,17 +138,19 @@ void Heun::step(Particles& p, Box& box, NeighborList& nl, std::int64_t n, Sample
 
 std::int64_t Heun::first_pass(Particles& p, const NeighborList& nl, const Second& s, double rate,
                               std::size_t b, std::size_t e) {
-  const MoveLimits* lim = s.bound ? &s.lim : nullptr;
+  const MoveLimits* lim = s.bound.on ? &s.bound.lim : nullptr;
   const std::size_t far =
       s.spin ? disk_velocities(p, mob_, f_, rate, b, e, vx1_.data() + b, vy1_.data() + b, lim)
              : velocities_chunk(p, mob_, f_, rate, pure_rate_, b, e, vx1_.data() + b,
                                 vy1_.data() + b, w1_.data() + b, lim);
+  if (lim) // (for the corrector: this run's particles within the limits)
+    for (std::size_t k = b / kParticleChunk; k * kParticleChunk < e; ++k) far_[k] = far > 0;
   predict_positions(p, s, b, e);
   if (!s.test.ok) return 0;
-  // the move bound: every particle within its limits, every chunk below the margins at the
-  // carried count, so none is over (move_bound.hpp) and the count is 0 without reading the
-  // references (at N = 262,144 they come from memory)
-  if (lim && far == 0 && all_below(b, e)) {
+  // the move bound: every particle within its limits, every chunk's bound grown by the
+  // predictor below the threshold, so none is over (move_bound.hpp) and the count is 0 without
+  // reading the references (at N = 262,144 they come from memory)
+  if (lim && far == 0 && predict_zero(s, b, e)) {
     bound_stats_.skipped.fetch_add(1, std::memory_order_relaxed);
     if (check_bound_ && nl.count_moved(s.test, p, b, e) != 0)
       bound_stats_.failures.fetch_add(1, std::memory_order_relaxed);
@@ -150,9 +159,9 @@ std::int64_t Heun::first_pass(Particles& p, const NeighborList& nl, const Second
   return nl.count_moved(s.test, p, b, e);
 }
 
-bool Heun::all_below(std::size_t b, std::size_t e) const {
+bool Heun::predict_zero(const Second& s, std::size_t b, std::size_t e) const {
   for (std::size_t k = b / kParticleChunk; k * kParticleChunk < e; ++k)
-    if (below_[k] == 0) return false;
+    if (!s.bound.predict_zero(bounds_[k])) return false;
   return true;
 }
 
@@ -224,7 +233,7 @@ void Heun::wrap_outside(Particles& p, const Box& box, NeighborList& nl, double g
         // (the particle and its reference move by the same lattice vector, but in rounded
         // arithmetic, so its term of the carried count is taken again)
         if (next) count -= nl.count_moved(*next, p, i, i + 1);
-        below_[k] = 0; // (moved by a lattice vector: its margin is not counted again)
+        bounds_[k] = {{kNoBound, kNoBound}}; // (moved by a lattice vector: counted again)
         const Box::Shift sh = box.wrap(x, y);
         nl.on_wrap(i, sh.ny, sh.nx, box, g);
         p.x[i] = x;
@@ -247,15 +256,14 @@ bool Heun::take_count(const Particles& p, const Box& box, NeighborList& nl, doub
   nl.update_counted(p, box, g, t, c.count);
   // (a count > 0 rebuilt or filtered: the margins were counted against the old references)
   if (c.margins && c.count == 0 && nl.generation() == c.generation)
-    bound_start_ = {true, c.test, c.margin};
+    bound_start_ = {true, c.test};
   return true;
 }
 
 void Heun::carry(const NeighborList& nl, std::int64_t n, const NeighborList::MoveTest* next,
                  std::int64_t count) {
   if (next == nullptr) return;
-  carried_ = Carried{true, nl.generation(), n + 1, *next, count, margins_now_,
-                     NeighborList::margin_below(*next, kMoveMargin)};
+  carried_ = Carried{true, nl.generation(), n + 1, *next, count, margins_now_};
 }
 
 Heun::Second Heun::second_setup(const Particles& p, const Box& box, const NeighborList& nl,
@@ -275,10 +283,8 @@ Heun::Second Heun::second_setup(const Particles& p, const Box& box, const Neighb
   // without a skip it is tried only every kBoundRetry-th step until it skips again)
   const bool backed_off = bound_idle_ >= kBoundIdle && n % kBoundRetry != 0;
   if (bound_start_.on && shear_ && pure_rate_ == 0.0 && !backed_off) {
-    const MoveBound mb = plan_move_bound(bound_start_.test, bound_start_.margin, s.test, dt_,
-                                         rate_at(n), amax_, box.Lx, box.Ly);
-    s.bound = mb.on;
-    s.lim = mb.lim;
+    s.bound = plan_move_bound(bound_start_.test, s.test, dt_, rate_at(n), rate_at(n + 1), amax_,
+                              box.Lx, box.Ly);
   }
   return s;
 }
@@ -303,22 +309,22 @@ void Heun::finish(Particles& p, Box& box, NeighborList& nl, std::int64_t n) {
 }
 
 void Heun::correct(Particles& p, const NeighborList& nl, const Second& s, double rate2, double w2,
-                   const NeighborList::MoveTest* next, std::size_t b, std::size_t e,
-                   Tally& t) const {
+                   const NeighborList::MoveTest* next, std::size_t b, std::size_t e, Tally& t,
+                   bool skip) const {
   const double h = 0.5 * dt_, lx = s.lx, ly = s.ly;
   const bool margins = next != nullptr && margins_now_;
   const NeighborList::Margin margin =
       margins ? NeighborList::margin_below(*next, kMoveMargin) : NeighborList::Margin{};
+  const MoveLimits* lim = skip && margins && s.bound.on ? &s.bound.lim : nullptr;
   for (std::size_t c = b; c < e; c += kRateScratch) {
     // the second stage's rates live only from here to the corrector: in this thread's stack,
     // a few KB that stay in L1, instead of arrays of N that a large system streams through
     // memory (32 B per particle-step for disks, 48 B for rods; docs/performance.md, session 18)
     alignas(64) double v2x[kRateScratch], v2y[kRateScratch], v2w[kRateScratch];
     const std::size_t c1 = std::min(e, c + kRateScratch), m = c1 - c;
-    if (s.spin)
-      disk_velocities(p, mob_, f_, rate2, c, c1, v2x, v2y);
-    else
-      velocities_chunk(p, mob_, f_, rate2, pure_rate_, c, c1, v2x, v2y, v2w);
+    const std::size_t far =
+        s.spin ? disk_velocities(p, mob_, f_, rate2, c, c1, v2x, v2y, lim)
+               : velocities_chunk(p, mob_, f_, rate2, pure_rate_, c, c1, v2x, v2y, v2w, lim);
     t.bad += correct_scaled(m, h, lx, p.x.data() + c, x0_.data() + c, vx1_.data() + c, v2x);
     t.bad += correct_scaled(m, h, ly, p.y.data() + c, y0_.data() + c, vy1_.data() + c, v2y);
     if (!s.spin)
@@ -331,17 +337,35 @@ void Heun::correct(Particles& p, const NeighborList& nl, const Second& s, double
       t.out += out;
       for (std::size_t k = c / kParticleChunk; k <= (c1 - 1) / kParticleChunk; ++k) outside_[k] = 1;
     }
-    // the next step's list test, while the corrected particles are in cache, and its margins
-    // for the next predictor (c and c1 are ends of chunks: the passes run on whole chunks)
-    if (margins) {
-      std::int64_t not_below = 0;
-      t.over += nl.count_moved(*next, p, c, c1, margin, not_below);
-      for (std::size_t k = c / kParticleChunk; k * kParticleChunk < c1; ++k)
-        below_[k] = not_below == 0 ? 1 : 0;
-    } else if (next) {
+    // the next step's list test, while the corrected particles are in cache
+    if (margins)
+      t.over += count_with_bound(p, nl, s, *next, margin, c, c1, lim && far == 0);
+    else if (next)
       t.over += nl.count_moved(*next, p, c, c1);
-    }
   }
+}
+
+std::int64_t Heun::count_with_bound(const Particles& p, const NeighborList& nl, const Second& s,
+                                    const NeighborList::MoveTest& next,
+                                    const NeighborList::Margin& margin, std::size_t c,
+                                    std::size_t c1, bool within) const {
+  // (c and c1 are ends of chunks: the passes run on whole chunks)
+  const std::size_t k0 = c / kParticleChunk, k1 = (c1 + kParticleChunk - 1) / kParticleChunk;
+  bool zero = within; // both stages' velocities within the limits, each chunk's bound grown
+  for (std::size_t k = k0; zero && k < k1; ++k)
+    zero = far_[k] == 0 && s.bound.correct_zero(bounds_[k]);
+  if (zero) { // the count is 0 (move_bound.hpp): the bounds grow instead
+    bound_stats_.corrector_skipped.fetch_add(1, std::memory_order_relaxed);
+    if (check_bound_ && nl.count_moved(next, p, c, c1) != 0)
+      bound_stats_.failures.fetch_add(1, std::memory_order_relaxed);
+    for (std::size_t k = k0; k < k1; ++k) bounds_[k] = s.bound.grown(bounds_[k]);
+    return 0;
+  }
+  std::int64_t not_below = 0;
+  const std::int64_t over = nl.count_moved(next, p, c, c1, margin, not_below);
+  const ChunkBound e = counted_bound(next, margin, not_below == 0);
+  for (std::size_t k = k0; k < k1; ++k) bounds_[k] = e;
+  return over;
 }
 
 void Heun::second_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n, const Second& s,
@@ -350,7 +374,11 @@ void Heun::second_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n
   box.Lx = s.b1.Lx;
   box.Ly = s.b1.Ly;
   box.gamma = s.b1.gamma;
+  const std::uint64_t generation = nl.generation(), refilters = nl.refilters();
   nl.update_counted(p, box, g1, s.test, moved);
+  // (the move bound's growths hold for the references of the step's start)
+  const bool skip =
+      s.skip_counts && nl.generation() == generation && nl.refilters() == refilters;
   // the next step's list test (what its first_setup computes for this box and strain), for
   // the corrector to count against
   NeighborList::MoveTest next{};
@@ -369,7 +397,7 @@ void Heun::second_stage(Particles& p, Box& box, NeighborList& nl, std::int64_t n
   const double w2 = disk_spin(rate2);
   compute_forces_then(p, box, nl, f_, tot_, [&](std::size_t b, std::size_t e) {
     Tally t;
-    correct(p, nl, s, rate2, w2, counted, b, e, t);
+    correct(p, nl, s, rate2, w2, counted, b, e, t, skip);
     tally.add(t);
   });
   clear_turned(); // (after a stopped one-sweep step: every angle is turned now)
@@ -427,7 +455,7 @@ bool Heun::one_sweep(Particles& p, Box& box, NeighborList& nl, std::int64_t n, c
   };
   const auto second = [&](std::size_t b, std::size_t e) {
     Tally t;
-    correct(p, nl, s, rate2, w2, counted, b, e, t);
+    correct(p, nl, s, rate2, w2, counted, b, e, t, s.skip_counts);
     tally.add(t);
   };
   // back to the predicted state; the disks' common turn cannot be taken back exactly, but it

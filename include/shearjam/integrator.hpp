@@ -62,6 +62,27 @@ namespace detail {
 struct MoveLimits {
   double u2 = 0.0, w = 0.0, th = 0.0;
 };
+// A chunk's bounds on eps against the carried test, per level (+inf: unknown).
+struct ChunkBound {
+  double level[2]; // 0: the candidates', 1: the active pairs'
+};
+
+struct MoveBound {
+  bool on = false;
+  MoveLimits lim{};
+  // per level (0: the candidates', 1: the active pairs'): whether the counts read it, how much
+  // eps grows over the predictor and over the whole step within the limits, and what the bound
+  // must stay below to skip the predictor's count (the threshold) and the corrector's (half a
+  // margin below it)
+  bool reads[2] = {false, false};
+  double predict_growth[2] = {0.0, 0.0}, step_growth[2] = {0.0, 0.0};
+  double predict_below[2] = {0.0, 0.0}, correct_below[2] = {0.0, 0.0};
+  // the chunk's count provably 0 at the predicted state / after the step
+  bool predict_zero(const ChunkBound& e) const;
+  bool correct_zero(const ChunkBound& e) const;
+  // its bounds grown by the step (the corrector skipped its count)
+  ChunkBound grown(const ChunkBound& e) const;
+};
 } // namespace detail
 
 class Heun {
@@ -159,6 +180,8 @@ public:
   // check on, each skipped count is taken anyway, and bound_failures() counts those that were
   // not 0 (tests: a wrong bound shows there instead of as a missed rebuild).
   std::uint64_t counts_skipped() const { return bound_stats_.skipped.load(); }
+  // The same for the corrector's counts (per run of up to 512 particles).
+  std::uint64_t corrector_counts_skipped() const { return bound_stats_.corrector_skipped.load(); }
   std::uint64_t bound_failures() const { return bound_stats_.failures.load(); }
   void set_check_move_bound(bool on) { check_bound_ = on; }
   // Off: the predictor always counts (the same bits; for tests and measurements).
@@ -188,9 +211,10 @@ private:
     NeighborList::MoveTest test;
     bool spin = false;
     double w1 = 0.0;
-    // the predictor's limits under which its count is 0 (on: the step's start has a bound)
-    bool bound = false;
-    detail::MoveLimits lim{};
+    // the limits and growths under which a chunk's counts are 0 (on: the step's start has a
+    // bound); skip_counts: step()'s first pass predicted with it, so the corrector may skip too
+    detail::MoveBound bound{};
+    bool skip_counts = false;
   };
   // What correct() tallies: non-finite results, particles outside the primary cell, and (with
   // a test to count against) particles over the list's threshold.
@@ -206,23 +230,22 @@ private:
     std::int64_t step = 0;
     NeighborList::MoveTest test{};
     std::int64_t count = 0;
-    bool margins = false;          // its corrector also counted below_ (counts_margins)
-    NeighborList::Margin margin{}; // what below_ was counted against
+    bool margins = false; // its corrector also kept bounds_ (margins_now_)
   };
-  // The carried count taken at this step's start, 0, the list unchanged: the test and margins
-  // the move bound starts from (first_setup).
+  // The carried count taken at this step's start, 0, the list unchanged: the test the move
+  // bound starts from (first_setup).
   struct BoundStart {
     bool on = false;
     NeighborList::MoveTest test{};
-    NeighborList::Margin margin{};
   };
   // Counters that passes on several threads add to (copied as values).
   struct BoundStats {
-    std::atomic<std::uint64_t> skipped{0}, failures{0};
+    std::atomic<std::uint64_t> skipped{0}, corrector_skipped{0}, failures{0};
     BoundStats() = default;
-    BoundStats(const BoundStats& o) : skipped(o.skipped.load()), failures(o.failures.load()) {}
+    BoundStats(const BoundStats& o) { *this = o; }
     BoundStats& operator=(const BoundStats& o) {
       skipped = o.skipped.load();
+      corrector_skipped = o.corrector_skipped.load();
       failures = o.failures.load();
       return *this;
     }
@@ -235,8 +258,8 @@ private:
   std::int64_t predict(Particles& p, const NeighborList& nl, const Second& s, std::size_t b,
                        std::size_t e);
   void predict_positions(Particles& p, const Second& s, std::size_t b, std::size_t e);
-  // Every chunk of [b, e) was found below the margins by the corrector's count (below_).
-  bool all_below(std::size_t b, std::size_t e) const;
+  // The move bound proves the predicted state's count of [b, e) 0 (bounds_).
+  bool predict_zero(const Second& s, std::size_t b, std::size_t e) const;
   // step()'s pass after the first evaluation: the velocities (for disks that all turn at one
   // rate, without the angles) and the predictor of [b, e); returns predict's count.
   std::int64_t first_pass(Particles& p, const NeighborList& nl, const Second& s, double rate,
@@ -247,8 +270,18 @@ private:
   // The second stage's velocities and corrector of particles [b, e) (for disks that all turn
   // at one rate, the turn, but not of the angles turned_ marks), tallied into t; with `next`,
   // its count of the corrected particles over the list's threshold too.
+  // skip: the move bound may skip its count where it proves it 0 (Second::skip_counts, the
+  // list unchanged since the predictor).
   void correct(Particles& p, const NeighborList& nl, const Second& s, double rate2, double w2,
-               const NeighborList::MoveTest* next, std::size_t b, std::size_t e, Tally& t) const;
+               const NeighborList::MoveTest* next, std::size_t b, std::size_t e, Tally& t,
+               bool skip) const;
+  // The corrector's count of [c, c1) against next, skipped where the move bound proves it 0
+  // (within: both stages' velocities of [c, c1) within its limits), else counted with margins;
+  // the chunks' bounds kept either way.
+  std::int64_t count_with_bound(const Particles& p, const NeighborList& nl, const Second& s,
+                                const NeighborList::MoveTest& next,
+                                const NeighborList::Margin& margin, std::size_t c,
+                                std::size_t c1, bool within) const;
   // The list test of the next step's first_setup taken from the carried count, if it applies
   // (then true); the count is used up either way.
   bool take_count(const Particles& p, const Box& box, NeighborList& nl, double g, std::int64_t n);
@@ -309,14 +342,15 @@ private:
   // the thread correcting it (the passes run on whole chunks); a mark left by a one-sweep
   // step's taken-back blocks only widens the scan.
   mutable std::vector<unsigned char> outside_;
-  // Per chunk: the last corrector's count found every particle a margin below the list's
-  // thresholds (NeighborList::margin_below), for the next predictor (move_bound.hpp). Written
-  // like outside_, by the thread correcting the chunk.
-  mutable std::vector<unsigned char> below_;
+  // Per chunk: the move bound's bounds on eps against the carried test (src/move_bound.hpp),
+  // kept by the corrector; and whether the predictor found a particle beyond the limits.
+  // Written like outside_, by the thread predicting or correcting the chunk.
+  mutable std::vector<detail::ChunkBound> bounds_;
+  mutable std::vector<unsigned char> far_;
   double amax_ = 0.0; // the largest spine half-length a_i (shapes are fixed)
   bool move_bound_ = true, check_bound_ = false;
   BoundStart bound_start_;
-  BoundStats bound_stats_;
+  mutable BoundStats bound_stats_; // (the const corrector counts into it too)
   // its back-off: steps in a row whose bound was on and skipped nothing, the skipped count
   // at the last step's start, and whether that step's bound was on
   static constexpr std::uint32_t kBoundIdle = 16, kBoundRetry = 64;
