@@ -44,7 +44,7 @@ namespace shearjam::detail {
 // pass the predictor's check, a smaller one lets the corrector skip more steps before it
 // counts again (about 1 / kMoveShare - 2). Measured on the bench's disks (docs/performance.md,
 // session 28): with the share 0.45 the predictor skipped 94% of its counts at N = 1024 (91%
-// with margins of 1/16, 49% with 1/2) and the corrector none; with 0.2 they skip 80% and 53% at
+// with margins of 1/16, 49% with 1/2) and the corrector none; with 0.2 they skip 82% and 55% at
 // 1024, 98% and 66% at 65536 and 262,144; with 0.1, none at 65536.
 inline constexpr double kMoveMargin = 1.0 / 32.0;
 inline constexpr double kMoveShare = 0.2;
