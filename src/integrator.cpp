@@ -44,7 +44,7 @@ Heun::Heun(double dt, const Flow& flow, const Particles& p)
   if (disks_ && pure_rate_ == 0.0) pending_turns_.reserve(kMaxPendingTurns);
   for (auto* v : {&x0_, &y0_, &th0_, &vx1_, &vy1_, &w1_}) v->assign(n, 0.0);
   outside_.assign((n + kParticleChunk - 1) / kParticleChunk, 0);
-  bounds_.assign(outside_.size(), ChunkBound{{0.0, 0.0}});
+  bounds_.assign(outside_.size(), ChunkBound{{kNoBound, kNoBound}});
   far_.assign(outside_.size(), 0);
   for (std::size_t i = 0; i < n; ++i) amax_ = std::max(amax_, p.a[i]);
 }

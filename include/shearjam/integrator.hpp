@@ -72,8 +72,8 @@ struct MoveBound {
   MoveLimits lim{};
   // per level (0: the candidates', 1: the active pairs'): whether the counts read it, how much
   // eps grows over the predictor and over the whole step within the limits, and what the bound
-  // must stay below to skip the predictor's count (the threshold) and the corrector's (half a
-  // margin below it)
+  // must stay below to skip the predictor's count (the threshold) and the corrector's (room
+  // for the next predictor below it)
   bool reads[2] = {false, false};
   double predict_growth[2] = {0.0, 0.0}, step_growth[2] = {0.0, 0.0};
   double predict_below[2] = {0.0, 0.0}, correct_below[2] = {0.0, 0.0};
@@ -175,16 +175,17 @@ public:
   std::int64_t carried_count(std::int64_t n) const {
     return carried_.valid && carried_.step == n ? carried_.count : -1;
   }
-  // The move bound (src/move_bound.hpp): chunks of particles whose predictor skipped its count
-  // of those over the list's threshold, because the carried count's margins proved it 0. With
-  // check on, each skipped count is taken anyway, and bound_failures() counts those that were
-  // not 0 (tests: a wrong bound shows there instead of as a missed rebuild).
+  // The move bound (src/move_bound.hpp): runs of chunks whose predictor skipped its count of
+  // the particles over the list's threshold, because the chunks' bounds proved it 0. With check
+  // on, each skipped count (the corrector's too) is taken anyway, and bound_failures() counts
+  // those that were not 0 (tests: a wrong bound shows there instead of as a missed rebuild).
   std::uint64_t counts_skipped() const { return bound_stats_.skipped.load(); }
   // The same for the corrector's counts (per run of up to 512 particles).
   std::uint64_t corrector_counts_skipped() const { return bound_stats_.corrector_skipped.load(); }
   std::uint64_t bound_failures() const { return bound_stats_.failures.load(); }
   void set_check_move_bound(bool on) { check_bound_ = on; }
-  // Off: the predictor always counts (the same bits; for tests and measurements).
+  // Off: the predictor and the corrector always count (the same bits; for tests and
+  // measurements).
   void set_move_bound(bool on) { move_bound_ = on; }
   // Steps begun in one sweep, and those of them stopped before the second evaluation was done
   // (a list rebuild at the predicted state, or a blow-up), which went on as two evaluations.
