@@ -21,15 +21,19 @@ cd "$out"
   "$build/bench/shearjam_bench_runs" --json "$out/bench-runs.json"
   echo
   # Target 3 with the VM's drift taken out: the sizes in one process, in turn (ABBA), from the
-  # states the table just used (bench-cache), ratios to N = 256 round by round.
-  echo "Per-particle cost against N = 256, in one process (shearjam_bench_scale: the four sizes in turn, ABBA, one thread; the median over 10 rounds of each size's ns per particle-step over N = 256's in the same round):"
+  # states the table just used (bench-cache), ratios to N = 256 round by round. Pinned to CPU 0
+  # (where taskset exists), as every one-thread comparison in docs/performance.md: unpinned, the
+  # process may move between two vCPUs that at times run at different speeds.
+  pin=""
+  command -v taskset > /dev/null && pin="taskset -c 0"
+  echo "Per-particle cost against N = 256, in one process (shearjam_bench_scale: the four sizes in turn, ABBA, one thread${pin:+ pinned to CPU 0}; the median over 10 rounds of each size's ns per particle-step over N = 256's in the same round):"
   echo
   rods256="$src/studies/alpha4/runs/phi=0.9050/rate=0.0001/seed=1/final.gsd"
   [ -f "$rods256" ] || rods256=bench-cache/rods-phi0.905-N256.gsd
   for spec in "0 0.84 bench-cache/disks-phi0.84-N256.gsd disks-phi0.84" "4 0.905 $rods256 rods-phi0.905"; do
     set -- $spec
     echo '```'
-    "$build/bench/shearjam_bench_scale" "$1" "$2" 10 0.3 262144 "$3:256" \
+    $pin "$build/bench/shearjam_bench_scale" "$1" "$2" 10 0.3 262144 "$3:256" \
       "bench-cache/$4-N1024-x2-v3-blocks.gsd:4096" "bench-cache/$4-N1024-x8-v3-blocks.gsd:65536" \
       "bench-cache/$4-N1024-x16-v3-blocks.gsd:262144"
     echo '```'
