@@ -80,9 +80,9 @@ MoveBound plan_move_bound(const NeighborList::MoveTest& was, const NeighborList:
     const double th = w.thresh, delta = n.dg - w.dg;
     const double turn = amax > 0.0 ? share + amax * std::abs(std::abs(n.dg) - std::abs(w.dg)) : 0.0;
     // (the sums rounded: 1e-9 of each covers them many times over)
-    b.predict_growth[l] = (share + dt * std::abs(rate1) * th +
-                           std::abs(dt * rate1 - delta) * (R + th) + turn + err) *
-                          (1.0 + 1.0e-9);
+    b.predict_growth[l] =
+        (share + dt * std::abs(rate1) * th + std::abs(dt * rate1 - delta) * (R + th) + turn + err) *
+        (1.0 + 1.0e-9);
     b.step_growth[l] = (share + std::abs(h * (rate1 + rate2) - delta) * (R + th) +
                         h * (std::abs(rate1) + std::abs(rate2)) * (th + share) + turn + err) *
                        (1.0 + 1.0e-9);

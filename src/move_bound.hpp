@@ -55,8 +55,7 @@ inline constexpr double kMoveShare = 0.2;
 // `now`; on = false when none holds. dt; rate1, rate2: the two stages' host rates; amax: the
 // largest spine half-length a_i; Lx, Ly: the box.
 MoveBound plan_move_bound(const NeighborList::MoveTest& was, const NeighborList::MoveTest& now,
-                          double dt, double rate1, double rate2, double amax, double Lx,
-                          double Ly);
+                          double dt, double rate1, double rate2, double amax, double Lx, double Ly);
 
 // The bounds an exact count with margins m (NeighborList::count_moved) leaves a chunk: each
 // read level's margin threshold if no particle was found not below, else +inf.
