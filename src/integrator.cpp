@@ -46,6 +46,7 @@ Heun::Heun(double dt, const Flow& flow, const Particles& p)
   outside_.assign((n + kParticleChunk - 1) / kParticleChunk, 0);
   bounds_.assign(outside_.size(), ChunkBound{{kNoBound, kNoBound}});
   far_.assign(outside_.size(), 0);
+  far_check_.assign(outside_.size(), 0);
   for (std::size_t i = 0; i < n; ++i) amax_ = std::max(amax_, p.a[i]);
 }
 
@@ -143,8 +144,13 @@ std::int64_t Heun::first_pass(Particles& p, const NeighborList& nl, const Second
       s.spin ? disk_velocities(p, mob_, f_, rate, b, e, vx1_.data() + b, vy1_.data() + b, lim)
              : velocities_chunk(p, mob_, f_, rate, pure_rate_, b, e, vx1_.data() + b,
                                 vy1_.data() + b, w1_.data() + b, lim);
+  const std::size_t seen =
+      check_bound_ && lim ? beyond_limits(p, *lim, s.spin, w1_.data() + b, b, e) : 0;
   if (lim) // (for the corrector: this run's particles within the limits)
-    for (std::size_t k = b / kParticleChunk; k * kParticleChunk < e; ++k) far_[k] = far > 0;
+    for (std::size_t k = b / kParticleChunk; k * kParticleChunk < e; ++k) {
+      far_[k] = far > 0;
+      if (check_bound_) far_check_[k] = seen > 0;
+    }
   predict_positions(p, s, b, e);
   if (!s.test.ok) return 0;
   // the move bound: every particle within its limits, every chunk's bound grown by the
@@ -152,11 +158,35 @@ std::int64_t Heun::first_pass(Particles& p, const NeighborList& nl, const Second
   // reading the references (at N = 262,144 they come from memory)
   if (lim && far == 0 && predict_zero(s, b, e)) {
     bound_stats_.skipped.fetch_add(1, std::memory_order_relaxed);
-    if (check_bound_ && nl.count_moved(s.test, p, b, e) != 0)
+    if (check_bound_ && (seen > 0 || nl.count_moved(s.test, p, b, e) != 0))
       bound_stats_.failures.fetch_add(1, std::memory_order_relaxed);
     return 0;
   }
   return nl.count_moved(s.test, p, b, e);
+}
+
+std::size_t Heun::beyond_limits(const Particles& p, const MoveLimits& lim, bool spin,
+                               const double* w, std::size_t b, std::size_t e) const {
+  // "clearly": by more than a relative 1e-9, far above any rounding apart from the loops' own
+  // expressions, so that the check never fails a particle those loops rightly passed
+  constexpr double kClear = 1.0 + 1e-9;
+  const ForceRows r = f_.rows(b, e);
+  std::size_t n = 0;
+  for (std::size_t i = b; i < e; ++i) {
+    const double u = r.fx[i - b] * mob_.inv_area[i], v = r.fy[i - b] * mob_.inv_area[i];
+    bool out = u * u + v * v > lim.u2 * kClear * kClear;
+    if (!spin)
+      out = out || std::abs(w[i - b]) > lim.w * kClear || std::abs(p.theta[i]) > lim.th * kClear;
+    n += out ? 1 : 0;
+  }
+  return n;
+}
+
+bool Heun::beyond_seen(std::size_t c, std::size_t c1, std::size_t seen) const {
+  if (seen > 0) return true;
+  for (std::size_t k = c / kParticleChunk; k * kParticleChunk < c1; ++k)
+    if (far_check_[k] != 0) return true;
+  return false;
 }
 
 bool Heun::predict_zero(const Second& s, std::size_t b, std::size_t e) const {
@@ -325,6 +355,9 @@ void Heun::correct(Particles& p, const NeighborList& nl, const Second& s, double
     const std::size_t far =
         s.spin ? disk_velocities(p, mob_, f_, rate2, c, c1, v2x, v2y, lim)
                : velocities_chunk(p, mob_, f_, rate2, pure_rate_, c, c1, v2x, v2y, v2w, lim);
+    // (check mode: the second stage's, before the corrector moves the angles)
+    const bool beyond =
+        check_bound_ && lim && beyond_seen(c, c1, beyond_limits(p, *lim, s.spin, v2w, c, c1));
     t.bad += correct_scaled(m, h, lx, p.x.data() + c, x0_.data() + c, vx1_.data() + c, v2x);
     t.bad += correct_scaled(m, h, ly, p.y.data() + c, y0_.data() + c, vy1_.data() + c, v2y);
     if (!s.spin)
@@ -339,7 +372,7 @@ void Heun::correct(Particles& p, const NeighborList& nl, const Second& s, double
     }
     // the next step's list test, while the corrected particles are in cache
     if (margins)
-      t.over += count_with_bound(p, nl, s, *next, margin, c, c1, lim && far == 0);
+      t.over += count_with_bound(p, nl, s, *next, margin, c, c1, lim && far == 0, beyond);
     else if (next)
       t.over += nl.count_moved(*next, p, c, c1);
   }
@@ -348,7 +381,7 @@ void Heun::correct(Particles& p, const NeighborList& nl, const Second& s, double
 std::int64_t Heun::count_with_bound(const Particles& p, const NeighborList& nl, const Second& s,
                                     const NeighborList::MoveTest& next,
                                     const NeighborList::Margin& margin, std::size_t c,
-                                    std::size_t c1, bool within) const {
+                                    std::size_t c1, bool within, bool beyond) const {
   // (c and c1 are ends of chunks: the passes run on whole chunks)
   const std::size_t k0 = c / kParticleChunk, k1 = (c1 + kParticleChunk - 1) / kParticleChunk;
   bool zero = within; // both stages' velocities within the limits, each chunk's bound grown
@@ -356,7 +389,7 @@ std::int64_t Heun::count_with_bound(const Particles& p, const NeighborList& nl, 
     zero = far_[k] == 0 && s.bound.correct_zero(bounds_[k]);
   if (zero) { // the count is 0 (move_bound.hpp): the bounds grow instead
     bound_stats_.corrector_skipped.fetch_add(1, std::memory_order_relaxed);
-    if (check_bound_ && nl.count_moved(next, p, c, c1) != 0)
+    if (check_bound_ && (beyond || nl.count_moved(next, p, c, c1) != 0))
       bound_stats_.failures.fetch_add(1, std::memory_order_relaxed);
     for (std::size_t k = k0; k < k1; ++k) bounds_[k] = s.bound.grown(bounds_[k]);
     return 0;

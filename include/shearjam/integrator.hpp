@@ -178,7 +178,9 @@ public:
   // The move bound (src/move_bound.hpp): runs of chunks whose predictor skipped its count of
   // the particles over the list's threshold, because the chunks' bounds proved it 0. With check
   // on, each skipped count (the corrector's too) is taken anyway, and bound_failures() counts
-  // those that were not 0 (tests: a wrong bound shows there instead of as a missed rebuild).
+  // those that were not 0 (tests: a wrong bound shows there instead of as a missed rebuild),
+  // and those skipped with a particle beyond the limits, recomputed from the forces apart from
+  // the velocity loops' own checks (a count the bound's slack kept at 0 still shows there).
   std::uint64_t counts_skipped() const { return bound_stats_.skipped.load(); }
   // The same for the corrector's counts (per run of up to 512 particles).
   std::uint64_t corrector_counts_skipped() const { return bound_stats_.corrector_skipped.load(); }
@@ -279,10 +281,18 @@ private:
   // The corrector's count of [c, c1) against next, skipped where the move bound proves it 0
   // (within: both stages' velocities of [c, c1) within its limits), else counted with margins;
   // the chunks' bounds kept either way.
+  // beyond: check mode saw a particle of [c, c1) beyond the limits (beyond_limits).
   std::int64_t count_with_bound(const Particles& p, const NeighborList& nl, const Second& s,
                                 const NeighborList::MoveTest& next,
                                 const NeighborList::Margin& margin, std::size_t c,
-                                std::size_t c1, bool within) const;
+                                std::size_t c1, bool within, bool beyond) const;
+  // Check mode: how many of particles [b, e) are clearly beyond the limits, from the current
+  // forces (f_.rows), w[0 .. e - b) (rods) and the angles, in a plain loop of its own.
+  std::size_t beyond_limits(const Particles& p, const detail::MoveLimits& lim, bool spin,
+                            const double* w, std::size_t b, std::size_t e) const;
+  // Check mode: whether chunks [b, e) of the first stage had a particle beyond the limits
+  // (far_check_), or those of the second stage (seen).
+  bool beyond_seen(std::size_t c, std::size_t c1, std::size_t seen) const;
   // The list test of the next step's first_setup taken from the carried count, if it applies
   // (then true); the count is used up either way.
   bool take_count(const Particles& p, const Box& box, NeighborList& nl, double g, std::int64_t n);
@@ -348,6 +358,7 @@ private:
   // Written like outside_, by the thread predicting or correcting the chunk.
   mutable std::vector<detail::ChunkBound> bounds_;
   mutable std::vector<unsigned char> far_;
+  std::vector<unsigned char> far_check_; // (check mode: beyond_limits of the first stage)
   double amax_ = 0.0; // the largest spine half-length a_i (shapes are fixed)
   bool move_bound_ = true, check_bound_ = false;
   BoundStart bound_start_;

@@ -1,7 +1,9 @@
 // Heun's move bound (src/move_bound.hpp): the predictor skips its count of the particles over
 // the list's threshold when the carried count's margins and the particles' velocities prove it
-// 0. The skipped counts must all be 0 (taken anyway with set_check_move_bound), and the runs the
-// same bits as with the bound off, rebuilds and refilters included.
+// 0. The skipped counts must all be 0 (taken anyway with set_check_move_bound), none skipped
+// with a particle beyond the limits (check mode recomputes them from the forces: where the
+// bound's slack keeps a count at 0, a skip that ignored a limit shows only there), and the runs
+// the same bits as with the bound off, rebuilds and refilters included.
 #include <gtest/gtest.h>
 
 #include <string>
@@ -76,7 +78,8 @@ Seen compare(const Case& c, std::int64_t steps) {
 // 1e-2) with skins thin enough (0.05 to 0.4) that the list expires every 40-130 steps, many of
 // them at the predicted state (a one-sweep step stopped: the count the bound must not skip);
 // one and two threads, one and two levels, by blocks and over the whole list. The bound skips
-// counts in every case and never one above 0.
+// counts in every case and never one above 0. (The corrector's skip with its own velocity check
+// left out, or with the first stage's, fails here: bound_failures 4, and 1-12 per case.)
 TEST(MoveBound, SkipsOnlyCountsOfZeroAndChangesNoBit) {
   const Case cases[] = {
       {0, 0.84, 1e-3, 0.1, 1, 512},      {0, 0.84, 1e-3, 0.2, 2, 512},
