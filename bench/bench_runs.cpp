@@ -22,7 +22,10 @@
 // --threads T keeps the rows of T threads only; --phi PHI puts every shape at that packing
 // fraction, sheared here from its random start (0.05: about 0.1 listed pairs per particle, so a
 // step costs its per-particle passes and the list alone: what the passes cost as N grows,
-// docs/performance.md, session 17).
+// docs/performance.md, session 17). --blocks B (N below kReorderMin = 8192, B a multiple of 512)
+// numbers each start by tiles of B / 2 per species and evaluates its forces by blocks of B on
+// every thread count, which the default does only from 16384 particles: what two threads could
+// give a small system (docs/performance.md, session 29).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -182,10 +185,17 @@ struct Result {
 
 // Steps per second of System::advance: warm-up, then `repeats` timed stretches of at least
 // min_seconds; the median.
+std::size_t g_blocks = 0; // --blocks B (0: the default evaluation)
+
 Result measure(const Config& c, int threads, int repeats, double min_seconds) {
   const double rss0 = resident_bytes();
   System s(c);
   s.set_threads(threads);
+  if (g_blocks > 0) { // (no renumbering below kReorderMin: the tiles stay through the run)
+    order_by_blocks(s.particles, s.nlist.list_range(s.particles), g_blocks / 2);
+    s.nlist.invalidate();
+    s.heun.set_blocks(0, g_blocks);
+  }
   s.heun.set_carry_count(true); // as shearjam run steps
   for (int k = 0; k < 200; ++k) s.advance(nullptr);
   const double rss1 = resident_bytes();
@@ -319,12 +329,21 @@ int main(int argc, char** argv) {
              (std::string(argv[i + 1]) == "blocks" || std::string(argv[i + 1]) == "rows" ||
               std::string(argv[i + 1]) == "shuffled"))
       order = argv[++i];
+    else if (a == "--blocks" && i + 1 < argc && std::atol(argv[i + 1]) > 0 &&
+             std::atol(argv[i + 1]) % 512 == 0)
+      g_blocks = static_cast<std::size_t>(std::atol(argv[++i]));
     else {
       std::fprintf(stderr,
                    "usage: shearjam_bench_runs [--quick] [--per-cpu] [--json FILE] [--shape NAME] "
-                   "[--N N] [--threads T] [--phi PHI in (0, 1)] [--order blocks|rows|shuffled]\n");
+                   "[--N N] [--threads T] [--phi PHI in (0, 1)] [--order blocks|rows|shuffled] "
+                   "[--blocks B, a multiple of 512, with --N below 8192]\n");
       return 2;
     }
+  }
+  if (g_blocks > 0 && (only_n <= 0 || only_n >= kReorderMin)) {
+    std::fprintf(stderr, "bench: --blocks needs --N below %lld (got %ld)\n",
+                 static_cast<long long>(kReorderMin), only_n);
+    return 2;
   }
   const fs::path src = SHEARJAM_SOURCE_DIR, cache = "bench-cache";
   fs::create_directories(cache);
@@ -367,6 +386,9 @@ int main(int argc, char** argv) {
         rows.push_back({&s, 1024, t, 1e-4});
     }
   nlohmann::json out = nlohmann::json::array();
+  if (g_blocks > 0 && !cpus_only)
+    std::printf("Forces by blocks of %zu particles on every thread count (--blocks):\n\n",
+                g_blocks);
   if (!cpus_only)
     std::printf("| system | N | threads | rate | Heun steps/s | ns per particle-step | speed-up "
                 "| two runs side by side | pairs/particle | steps/rebuild |\n"
