@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(shearjam VERSION 0.3.18 LANGUAGES C CXX)
+project(shearjam VERSION 0.3.19 LANGUAGES C CXX)
 
 option(SHEARJAM_BUILD_TESTS "Build the unit and validation tests" ON)
 option(SHEARJAM_BUILD_BENCHMARKS "Build the Google Benchmark executables" ON)
