@@ -183,10 +183,10 @@ struct Result {
   }
 };
 
-// Steps per second of System::advance: warm-up, then `repeats` timed stretches of at least
-// min_seconds; the median.
 std::size_t g_blocks = 0; // --blocks B (0: the default evaluation)
 
+// Steps per second of System::advance: warm-up, then `repeats` timed stretches of at least
+// min_seconds; the median.
 Result measure(const Config& c, int threads, int repeats, double min_seconds) {
   const double rss0 = resident_bytes();
   System s(c);
